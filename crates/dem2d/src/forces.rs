@@ -4,7 +4,7 @@
 
 use crate::contact::store::ContactOut;
 use crate::contact::store::{ContactList, Half};
-use crate::contact::{with_law, ContactLaw, FailureInfo, Geometry, Law};
+use crate::contact::{with_law, ContactLaw, ContactState, FailureInfo, Geometry, Law};
 use crate::par::map_chunks2;
 use crate::particles::Particles;
 use crate::walls::Wall;
@@ -63,35 +63,176 @@ pub fn particle_pairs(
         out,
     } = list;
     let (ids, law) = (&ids[..], &law[..]);
+    let bodies = Bodies::new(p);
     let parts = map_chunks2(state, out, parallel, |start, st, out| {
+        let n = st.len();
+        let chunk = PairChunk {
+            bodies: &bodies,
+            ids: &ids[start..start + n],
+            start,
+            dt,
+            guard,
+        };
+        let law = &law[start..start + n];
         let mut s = ForceStats::default();
-        for k in 0..st.len() {
-            let c = start + k;
-            let [a, b] = ids[c];
-            let pair = PairRef {
-                p,
-                a: a as usize,
-                b: b as usize,
-                c,
-                dt,
-                guard,
-            };
-            // One dispatch per contact; everything below it is compiled per law.
-            with_law!(
-                &laws[law[c] as usize],
-                &mut st[k],
-                |l, x| pair_kernel(l, x, &pair, &mut out[k], &mut s),
-                out[k] = [Half::default(); 2]
-            )
+        // A chunk of one law (the usual case) is looked up once, not per contact; the state's
+        // variant is still checked per contact, which costs a predictable branch.
+        let first = law.first().copied().unwrap_or(0);
+        let uniform = law.iter().all(|&l| l == first);
+        match laws.get(first as usize).filter(|_| uniform) {
+            Some(Law::Linear(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
+                ContactState::Linear(x) => Some(x),
+                _ => None,
+            }),
+            Some(Law::ParallelBond(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
+                ContactState::ParallelBond(x) => Some(x),
+                _ => None,
+            }),
+            Some(Law::SmoothJoint(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
+                ContactState::SmoothJoint(x) => Some(x),
+                _ => None,
+            }),
+            None => chunk.mixed(laws, law, st, out, &mut s),
         }
         s
     });
     ForceStats::combine(parts)
 }
 
-/// The bodies of one particle-pair contact.
+/// One chunk of particle-pair contacts: `ids` are the chunk's, `start` its first index.
+struct PairChunk<'a> {
+    bodies: &'a Bodies<'a>,
+    ids: &'a [[u32; 2]],
+    start: usize,
+    dt: f64,
+    guard: f64,
+}
+
+impl PairChunk<'_> {
+    /// The bodies of the chunk's contact `k`, or None for an index beyond the particles. The
+    /// world keeps every index below the particle count (check_consistency on restore, the
+    /// broad phase otherwise); this one test is what lets the kernel's reads skip their
+    /// bounds checks.
+    #[inline(always)]
+    fn pair(&self, k: usize) -> Option<PairRef<'_>> {
+        let [a, b] = self.ids[k];
+        let (a, b) = (a as usize, b as usize);
+        (a < self.bodies.n && b < self.bodies.n).then_some(PairRef {
+            p: self.bodies,
+            a,
+            b,
+            c: self.start + k,
+            dt: self.dt,
+            guard: self.guard,
+        })
+    }
+
+    /// A chunk whose contacts all have law `l`; `state_of` picks the law's state out of a
+    /// contact's (None, leaving the contact inert, only for a corrupt checkpoint's mismatch,
+    /// which check_consistency rejects).
+    #[inline(always)]
+    fn uniform<L: ContactLaw>(
+        &self,
+        l: &L,
+        st: &mut [ContactState],
+        out: &mut [ContactOut],
+        s: &mut ForceStats,
+        state_of: impl Fn(&mut ContactState) -> Option<&mut L::State>,
+    ) {
+        for (k, (x, o)) in st.iter_mut().zip(out.iter_mut()).enumerate() {
+            match (self.pair(k), state_of(x)) {
+                (Some(pair), Some(x)) => pair_kernel(l, x, &pair, o, s),
+                _ => *o = [Half::default(); 2],
+            }
+        }
+    }
+
+    /// A chunk of several laws: one dispatch per contact; everything below it is compiled
+    /// per law.
+    fn mixed(
+        &self,
+        laws: &[Law],
+        law: &[u16],
+        st: &mut [ContactState],
+        out: &mut [ContactOut],
+        s: &mut ForceStats,
+    ) {
+        for (k, (x, o)) in st.iter_mut().zip(out.iter_mut()).enumerate() {
+            let Some(pair) = self.pair(k) else {
+                *o = [Half::default(); 2];
+                continue;
+            };
+            with_law!(
+                &laws[law[k] as usize],
+                x,
+                |l, x| pair_kernel(l, x, &pair, o, s),
+                *o = [Half::default(); 2]
+            )
+        }
+    }
+}
+
+/// The particle arrays the pair kernel reads, each cut to the particle count `n`.
+struct Bodies<'a> {
+    n: usize,
+    x: &'a [f64],
+    y: &'a [f64],
+    vx: &'a [f64],
+    vy: &'a [f64],
+    w: &'a [f64],
+    r: &'a [f64],
+    inv_m: &'a [f64],
+}
+
+/// One particle's values as the pair kernel needs them.
+#[derive(Clone, Copy)]
+struct Body {
+    x: f64,
+    y: f64,
+    vx: f64,
+    vy: f64,
+    w: f64,
+    r: f64,
+    inv_m: f64,
+}
+
+impl<'a> Bodies<'a> {
+    fn new(p: &'a Particles) -> Self {
+        let n = p.len();
+        Bodies {
+            n,
+            x: &p.x[..n],
+            y: &p.y[..n],
+            vx: &p.vx[..n],
+            vy: &p.vy[..n],
+            w: &p.w[..n],
+            r: &p.r[..n],
+            inv_m: &p.inv_m[..n],
+        }
+    }
+
+    /// Particle `i`, which the caller has checked is below `n`.
+    #[inline(always)]
+    fn get(&self, i: usize) -> Body {
+        debug_assert!(i < self.n);
+        // SAFETY: every slice has length `n` (cut in `new`) and the caller checked i < n.
+        unsafe {
+            Body {
+                x: *self.x.get_unchecked(i),
+                y: *self.y.get_unchecked(i),
+                vx: *self.vx.get_unchecked(i),
+                vy: *self.vy.get_unchecked(i),
+                w: *self.w.get_unchecked(i),
+                r: *self.r.get_unchecked(i),
+                inv_m: *self.inv_m.get_unchecked(i),
+            }
+        }
+    }
+}
+
+/// The bodies of one particle-pair contact (indices already checked against the count).
 struct PairRef<'a> {
-    p: &'a Particles,
+    p: &'a Bodies<'a>,
     a: usize,
     b: usize,
     c: usize,
@@ -108,10 +249,10 @@ fn pair_kernel<L: ContactLaw>(
     out: &mut ContactOut,
     s: &mut ForceStats,
 ) {
-    let (p, a, b) = (q.p, q.a, q.b);
-    let (ra, rb) = (p.r[a], p.r[b]);
-    let dx = p.x[b] - p.x[a];
-    let dy = p.y[b] - p.y[a];
+    let (pa, pb) = (q.p.get(q.a), q.p.get(q.b));
+    let (ra, rb) = (pa.r, pb.r);
+    let dx = pb.x - pa.x;
+    let dy = pb.y - pa.y;
     let d2 = dx * dx + dy * dy;
     let sum = ra + rb;
     if d2 >= sum * sum && !lw.persistent(st) {
@@ -133,10 +274,10 @@ fn pair_kernel<L: ContactLaw>(
     let lb = rb - 0.5 * overlap;
     let ca = [la * n[0], la * n[1]];
     let cb = [-lb * n[0], -lb * n[1]];
-    let (wa, wb) = (p.w[a], p.w[b]);
+    let (wa, wb) = (pa.w, pb.w);
     let dv = [
-        (p.vx[b] - wb * cb[1]) - (p.vx[a] - wa * ca[1]),
-        (p.vy[b] + wb * cb[0]) - (p.vy[a] + wa * ca[0]),
+        (pb.vx - wb * cb[1]) - (pa.vx - wa * ca[1]),
+        (pb.vy + wb * cb[0]) - (pa.vy + wa * ca[0]),
     ];
     let g = Geometry {
         n,
@@ -145,7 +286,7 @@ fn pair_kernel<L: ContactLaw>(
         dw: wb - wa,
         ra,
         rb,
-        inv_m_sum: p.inv_m[a] + p.inv_m[b],
+        inv_m_sum: pa.inv_m + pb.inv_m,
         dt: q.dt,
     };
     let o = lw.force(&g, st);

@@ -5,7 +5,7 @@
 //! rotation. Local damping (Cundall 1987): F_d = -alpha |F| sign(v) per degree of freedom, with
 //! v the latest (mid-step) velocity.
 
-use crate::contact::store::{Adjacency, Half};
+use crate::contact::store::{Adjacency, Gather, Half};
 use crate::par::{map_items, split_mut};
 use crate::particles::{fix, Particles};
 
@@ -60,6 +60,116 @@ fn damp(f: f64, v: f64, alpha: f64) -> f64 {
     } else {
         d
     }
+}
+
+/// The read-only per-particle arrays, whole.
+struct Fixed<'a> {
+    m: &'a [f64],
+    inv_m: &'a [f64],
+    inv_i: &'a [f64],
+    ax: &'a [f64],
+    ay: &'a [f64],
+    am: &'a [f64],
+    fixity: &'a [u8],
+    x_ref: &'a [f64],
+    y_ref: &'a [f64],
+}
+
+/// Gather and integrate one chunk. `BODY`: whether gravity or applied loads may be present.
+#[inline(always)]
+fn chunk<const BODY: bool>(c: Chunk, a: &Fixed, gather: &Gather, sp: StepParams) -> IntegrateStats {
+    let dt = sp.dt;
+    let alpha = sp.local_damping;
+    let [gx, gy] = sp.gravity;
+    let gravity = gx != 0.0 || gy != 0.0;
+    let mut s = IntegrateStats::default();
+    // Re-slice everything to this chunk's length once, so that indexing by k below needs
+    // no bounds checks (the compiler can see k < n for every array): about a sixth of this
+    // loop's instructions (callgrind) were bounds checks before.
+    let n = c.x.len();
+    let r = c.start..c.start + n;
+    let (m, inv_m, inv_i) = (&a.m[r.clone()], &a.inv_m[r.clone()], &a.inv_i[r.clone()]);
+    let (ax, ay, am) = (&a.ax[r.clone()], &a.ay[r.clone()], &a.am[r.clone()]);
+    let (fixity, x_ref, y_ref) = (&a.fixity[r.clone()], &a.x_ref[r.clone()], &a.y_ref[r]);
+    let (x, y, vx, vy) = (&mut c.x[..n], &mut c.y[..n], &mut c.vx[..n], &mut c.vy[..n]);
+    let (w, theta) = (&mut c.w[..n], &mut c.theta[..n]);
+    let (fx, fy, moment) = (&mut c.fx[..n], &mut c.fy[..n], &mut c.moment[..n]);
+    let mut finite = true;
+    for k in 0..n {
+        let mut base = [0.0; 3];
+        if BODY {
+            if sp.applied {
+                base = [ax[k], ay[k], am[k]];
+            }
+            if gravity {
+                base[0] += m[k] * gx;
+                base[1] += m[k] * gy;
+            }
+        }
+        // Gather in the fixed adjacency order: particle pairs, then walls.
+        let [f0, f1, mo] = gather.sum(c.start + k, base);
+        fx[k] = f0;
+        fy[k] = f1;
+        moment[k] = mo;
+        let fixed = fixity[k];
+        // Damping forces of the free degrees of freedom (0 for fixed ones), and the
+        // constraint work of the fixed ones (their velocity stays as prescribed).
+        let (mut fdx, mut fdy, mut md) = (0.0, 0.0, 0.0);
+        let mut constraint = 0.0;
+        if fixed & fix::X == 0 {
+            fdx = damp(f0, vx[k], alpha);
+            vx[k] += (f0 + fdx) * inv_m[k] * dt;
+        } else {
+            constraint -= f0 * vx[k];
+        }
+        if fixed & fix::Y == 0 {
+            fdy = damp(f1, vy[k], alpha);
+            vy[k] += (f1 + fdy) * inv_m[k] * dt;
+        } else {
+            constraint -= f1 * vy[k];
+        }
+        if fixed & fix::ROT == 0 {
+            md = damp(mo, w[k], alpha);
+            w[k] += (mo + md) * inv_i[k] * dt;
+        } else {
+            constraint -= mo * w[k];
+        }
+        if fixed != 0 {
+            s.constraint_work += constraint * dt;
+        }
+        s.damping_work += (fdx * vx[k] + fdy * vy[k] + md * w[k]) * dt;
+        x[k] += vx[k] * dt;
+        y[k] += vy[k] * dt;
+        theta[k] += w[k] * dt;
+        if BODY {
+            let mut p = 0.0;
+            if gravity {
+                p += m[k] * (gx * vx[k] + gy * vy[k]);
+            }
+            if sp.applied {
+                p += ax[k] * vx[k] + ay[k] * vy[k] + am[k] * w[k];
+            }
+            s.body_work += p * dt;
+        }
+        // Summed, not branched on: NaN or infinity anywhere makes the sum non-finite.
+        finite &= (vx[k] + vy[k] + w[k]).is_finite();
+        let ddx = x[k] - x_ref[k];
+        let ddy = y[k] - y_ref[k];
+        let d2 = ddx * ddx + ddy * ddy;
+        // A plain comparison, not f64::max (whose NaN rules cost a dozen instructions): a
+        // NaN here comes only from a non-finite position, which `finite` reports, since a
+        // particle's reference is set by the rebuild that every new particle forces.
+        if d2 > s.max_disp2 {
+            s.max_disp2 = d2;
+        }
+    }
+    if !finite {
+        // Rare: find the first offender for the message.
+        s.nonfinite = (0..n)
+            .find(|&k| !(vx[k].is_finite() && vy[k].is_finite() && w[k].is_finite()))
+            .map(|k| c.start + k);
+    }
+    s
 }
 
 pub fn integrate(
@@ -142,99 +252,26 @@ pub fn integrate(
         });
         start += len;
     }
-    let dt = sp.dt;
-    let alpha = sp.local_damping;
-    let [gx, gy] = sp.gravity;
-    let gravity = gx != 0.0 || gy != 0.0;
+    let gather = adj.gather(pp, pw);
+    let body = sp.applied || sp.gravity != [0.0, 0.0];
     let results = map_items(chunks, parallel, |c: Chunk| {
-        let mut s = IntegrateStats::default();
-        // Re-slice everything to this chunk's length once, so that indexing by k below needs
-        // no bounds checks (the compiler can see k < n for every array): about a sixth of this
-        // loop's instructions (callgrind) were bounds checks before.
-        let n = c.x.len();
-        let r = c.start..c.start + n;
-        let (m, inv_m, inv_i) = (&m[r.clone()], &inv_m[r.clone()], &inv_i[r.clone()]);
-        let (ax, ay, am) = (&ax[r.clone()], &ay[r.clone()], &am[r.clone()]);
-        let (fixity, x_ref, y_ref) = (&fixity[r.clone()], &x_ref[r.clone()], &y_ref[r.clone()]);
-        let pp_start = &adj.pp.start[c.start..c.start + n + 1];
-        let pw_start = &adj.pw.start[c.start..c.start + n + 1];
-        let (x, y, vx, vy) = (&mut c.x[..n], &mut c.y[..n], &mut c.vx[..n], &mut c.vy[..n]);
-        let (w, theta) = (&mut c.w[..n], &mut c.theta[..n]);
-        let (fx, fy, moment) = (&mut c.fx[..n], &mut c.fy[..n], &mut c.moment[..n]);
-        let mut finite = true;
-        for k in 0..n {
-            // Gather in the fixed adjacency order: particle pairs, then walls.
-            let (mut f0, mut f1, mut mo) = if sp.applied {
-                (ax[k], ay[k], am[k])
-            } else {
-                (0.0, 0.0, 0.0)
-            };
-            if gravity {
-                f0 += m[k] * gx;
-                f1 += m[k] * gy;
-            }
-            for &e in &adj.pp.entries[pp_start[k] as usize..pp_start[k + 1] as usize] {
-                let h = &pp[e as usize];
-                f0 += h.f[0];
-                f1 += h.f[1];
-                mo += h.m;
-            }
-            for &e in &adj.pw.entries[pw_start[k] as usize..pw_start[k + 1] as usize] {
-                let h = &pw[e as usize];
-                f0 += h.f[0];
-                f1 += h.f[1];
-                mo += h.m;
-            }
-            fx[k] = f0;
-            fy[k] = f1;
-            moment[k] = mo;
-            let fixed = fixity[k];
-            if fixed & fix::X == 0 {
-                let fd = damp(f0, vx[k], alpha);
-                vx[k] += (f0 + fd) * inv_m[k] * dt;
-                s.damping_work += fd * vx[k] * dt;
-            } else {
-                s.constraint_work -= f0 * vx[k] * dt;
-            }
-            if fixed & fix::Y == 0 {
-                let fd = damp(f1, vy[k], alpha);
-                vy[k] += (f1 + fd) * inv_m[k] * dt;
-                s.damping_work += fd * vy[k] * dt;
-            } else {
-                s.constraint_work -= f1 * vy[k] * dt;
-            }
-            if fixed & fix::ROT == 0 {
-                let md = damp(mo, w[k], alpha);
-                w[k] += (mo + md) * inv_i[k] * dt;
-                s.damping_work += md * w[k] * dt;
-            } else {
-                s.constraint_work -= mo * w[k] * dt;
-            }
-            x[k] += vx[k] * dt;
-            y[k] += vy[k] * dt;
-            theta[k] += w[k] * dt;
-            if gravity {
-                s.body_work += m[k] * (gx * vx[k] + gy * vy[k]) * dt;
-            }
-            if sp.applied {
-                s.body_work += (ax[k] * vx[k] + ay[k] * vy[k] + am[k] * w[k]) * dt;
-            }
-            // Summed, not branched on: NaN or infinity anywhere makes the sum non-finite.
-            finite &= (vx[k] + vy[k] + w[k]).is_finite();
-            let ddx = x[k] - x_ref[k];
-            let ddy = y[k] - y_ref[k];
-            let d2 = ddx * ddx + ddy * ddy;
-            // NaN reference (new particle) must force a rebuild: treat it as infinite.
-            let d2 = if d2.is_nan() { f64::INFINITY } else { d2 };
-            s.max_disp2 = s.max_disp2.max(d2);
+        let fixed = Fixed {
+            m,
+            inv_m,
+            inv_i,
+            ax,
+            ay,
+            am,
+            fixity,
+            x_ref,
+            y_ref,
+        };
+        // Compiled twice: the common case (no gravity, no applied loads) skips their terms.
+        if body {
+            chunk::<true>(c, &fixed, &gather, sp)
+        } else {
+            chunk::<false>(c, &fixed, &gather, sp)
         }
-        if !finite {
-            // Rare: find the first offender for the message.
-            s.nonfinite = (0..n)
-                .find(|&k| !(vx[k].is_finite() && vy[k].is_finite() && w[k].is_finite()))
-                .map(|k| c.start + k);
-        }
-        s
     });
     let mut s = IntegrateStats::default();
     for r in results {

@@ -121,17 +121,40 @@ impl ContactList {
 pub struct Adjacency {
     pub pp: Csr,
     pub pw: Csr,
+    /// The first [`ROW`] entries of each `pp` row, padded with [`PAD`]: the gather sums a
+    /// fixed number of halves per particle, so its loop has no data-dependent exit to
+    /// mispredict (callgrind's branch model put 0.9 mispredictions per particle-step there,
+    /// about 60% of the step's). Longer rows go on from `pp` after these.
+    pp_head: Vec<[u32; ROW]>,
 }
 
+/// Halves summed per particle without a loop exit; rows longer than this (rare outside very
+/// polydisperse packings) take a second, variable loop for the rest.
+pub const ROW: usize = 8;
+
+/// Padding entry of a fixed-width row: it reads [`NEG_ZERO`], whose addition leaves every
+/// sum exactly as it was (x + -0.0 == x for every x, including +0.0 and -0.0).
+const PAD: u32 = u32::MAX;
+
+const NEG_ZERO: Half = Half {
+    f: [-0.0, -0.0],
+    m: -0.0,
+};
+
+/// Rows of half-contact indices. Only [`Csr::build`] makes one, which guarantees what the
+/// unchecked reads of [`Gather`] rely on: `start` has one more entry than there are rows,
+/// never decreases and ends at `entries.len()`, and every entry is below `halves`.
 #[derive(Clone, Debug, Default)]
 pub struct Csr {
-    pub start: Vec<u32>,
-    pub entries: Vec<u32>,
+    start: Vec<u32>,
+    entries: Vec<u32>,
+    /// Number of half-contact slots (twice the contacts) of the list it was built from.
+    halves: usize,
 }
 
 impl Csr {
     /// Rows for `n` particles from (particle, entry) pairs given in the order they must be summed.
-    fn build(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Csr {
+    fn build(n: usize, halves: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Csr {
         let mut start = vec![0u32; n + 1];
         for (p, _) in items.clone() {
             start[p as usize + 1] += 1;
@@ -142,11 +165,16 @@ impl Csr {
         let mut fill = start.clone();
         let mut entries = vec![0u32; start[n] as usize];
         for (p, e) in items {
+            assert!((e as usize) < halves, "half-contact index out of range");
             let slot = &mut fill[p as usize];
             entries[*slot as usize] = e;
             *slot += 1;
         }
-        Csr { start, entries }
+        Csr {
+            start,
+            entries,
+            halves,
+        }
     }
 
     #[inline]
@@ -166,13 +194,83 @@ impl Adjacency {
             .iter()
             .enumerate()
             .map(|(c, id)| (id[1], 2 * c as u32 + 1));
+        let pp = Csr::build(n_particles, 2 * pp.len(), pp_items);
+        let pp_head = (0..n_particles)
+            .map(|i| {
+                let mut row = [PAD; ROW];
+                for (slot, &e) in row.iter_mut().zip(pp.of(i)) {
+                    *slot = e;
+                }
+                row
+            })
+            .collect();
         Adjacency {
-            pp: Csr::build(n_particles, pp_items),
-            pw: Csr::build(n_particles, pw_items),
+            pp,
+            pw: Csr::build(n_particles, 2 * pw.len(), pw_items),
+            pp_head,
         }
     }
 
     pub fn is_for(&self, n_particles: usize) -> bool {
         self.pp.start.len() == n_particles + 1 && self.pw.start.len() == n_particles + 1
+    }
+
+    /// The gather over these rows from the flattened outputs of the lists they were built from.
+    /// Panics if the outputs are not those lists' (an engine bug, not an input error): that
+    /// one check is what makes every read in [`Gather::sum`] safe without its own.
+    pub fn gather<'a>(&'a self, pp: &'a [Half], pw: &'a [Half]) -> Gather<'a> {
+        assert!(
+            pp.len() == self.pp.halves && pw.len() == self.pw.halves,
+            "adjacency built for other contact lists"
+        );
+        assert_eq!(self.pp.start.len(), self.pw.start.len());
+        Gather { adj: self, pp, pw }
+    }
+}
+
+/// Per-particle sums of half-contact outputs, in the fixed row order.
+pub struct Gather<'a> {
+    adj: &'a Adjacency,
+    pp: &'a [Half],
+    pw: &'a [Half],
+}
+
+impl Gather<'_> {
+    /// Number of particles (rows).
+    pub fn rows(&self) -> usize {
+        self.adj.pp.start.len().saturating_sub(1)
+    }
+
+    /// `acc` plus the forces and moments of particle `i`'s half-contacts: its particle pairs in
+    /// row order, then its walls.
+    #[inline(always)]
+    pub fn sum(&self, i: usize, mut acc: [f64; 3]) -> [f64; 3] {
+        let add = |acc: &mut [f64; 3], h: &Half| {
+            acc[0] += h.f[0];
+            acc[1] += h.f[1];
+            acc[2] += h.m;
+        };
+        // A select, not a branch: padding reads the neutral half.
+        for &e in &self.adj.pp_head[i] {
+            add(&mut acc, self.pp.get(e as usize).unwrap_or(&NEG_ZERO));
+        }
+        assert!(i < self.rows());
+        for (csr, halves, skip) in [(&self.adj.pp, self.pp, ROW), (&self.adj.pw, self.pw, 0)] {
+            // SAFETY: i < rows, so start[i] and start[i + 1] exist; rows span entries and
+            // entries index below `halves`, which `gather` checked is `halves.len()` (Csr::build).
+            unsafe {
+                let (s, e) = (
+                    *csr.start.get_unchecked(i) as usize,
+                    *csr.start.get_unchecked(i + 1) as usize,
+                );
+                for j in s + skip.min(e - s)..e {
+                    add(
+                        &mut acc,
+                        halves.get_unchecked(*csr.entries.get_unchecked(j) as usize),
+                    );
+                }
+            }
+        }
+        acc
     }
 }
