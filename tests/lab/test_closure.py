@@ -8,8 +8,10 @@ removed by its fit, so for blocks that approach rigidly each contact's closure i
 closure D less the gap it had to close first, and the platen stress is
 sigma(D) = sum_i A_i sigma_law(D - D_i) / L. Where the contact sections tile the joint
 (sum A_i = L) and no gap closes, that is the set law itself: two aligned rows of equal discs.
-A cut random packing has sum A_i / L = 1.2-1.3 at the start, and pairs close gaps as it loads,
-so its curve follows the rigid-block sum and is stiffer than the set law.
+A cut random packing has sum A_i / L = 1.2-1.3 at the start with PFC's sections; the default
+section normalisation (sj_sections = "joint_length") scales them to exactly 1 at the seated
+state. Pairs still close gaps as it loads, so its curve follows the rigid-block sum and is
+stiffer than the set law.
 """
 
 import json
@@ -203,15 +205,23 @@ def test_random_cut_joint_follows_its_contacts(quick_run):
     # Against the rigid-block sum over this joint's own contacts (test_rigid_block_sum_by_hand
     # checks that sum): within 3% over the loaded range.
     assert abs(summary["rigid_block_max_deviation_fraction"]) < TOL
-    # At the start only the touching pairs carry: the initial stiffness is phi k_ini.
-    phi = summary["joint_area_fraction"]
-    assert 1.1 < phi < 1.4
-    assert summary["initial_normal_stiffness_pa_per_m"] == pytest.approx(phi * 6e9, rel=TOL)
-    # So the set law itself is missed, by what phi and the closing gaps make of it: the
-    # closure is 10-30% below the set law's at every compared stress (reported, not tuned).
+    # Sections normalised (sj_sections = "joint_length", the default): the PFC sections of the
+    # pairs loaded at the seated start add up to 1.1-1.4 times the joint (measured 1.234, factor
+    # 0.810), the factor makes them exactly 1, so the initial stiffness is the set k_ini
+    # (measured 5.99 GPa/m, -0.14%; 3% is the issue's tolerance).
+    assert 1 / 1.4 < summary["joint_section_scale"] < 1 / 1.1
+    assert summary["joint_area_fraction"] == pytest.approx(1.0, rel=1e-9)
+    assert summary["initial_normal_stiffness_pa_per_m"] == pytest.approx(6e9, rel=TOL)
+    # The set law itself is still missed, by the pairs that close a gap as the joint loads
+    # (37 contacts across at the start, 52 at 5 MPa): each starts at zero closure and adds its
+    # section, so the curve is stiffer than the law. Measured: the closure is 6.8% (at the
+    # peak) to 11.3% below the set law's, which the rigid-block sum over this joint's pairs
+    # predicts to 1.0%. Asserted as measured, 3-15% below (the issue's 3% is not met, and is
+    # not loosened: the band says the normalised joint is no longer 14-24% off).
+    assert summary["joint_contacts_peak"] > summary["joint_contacts_start"]
     m = s >= COMPARE_FROM * s.max()
     ratio = d[m] / (law_closure(LAW, s[m]) - law_closure(LAW, summary["seated_normal_stress_pa"]))
-    assert np.all(ratio < 0.9) and np.all(ratio > 0.7)
+    assert np.all(ratio < 0.97) and np.all(ratio > 0.85)
     assert summary["set_law_max_deviation_fraction"] == pytest.approx(ratio.min() - 1, abs=1e-9)
     # Closure limit and unloading, as for the aligned rows.
     assert h.joint_closure_m.max() <= 0.3e-3 and h.engine_max_closure_m.max() <= 0.3e-3

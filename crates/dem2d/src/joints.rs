@@ -20,6 +20,18 @@
 //! on the polyline (or on the extension of an end segment) is on side 1. Ties between segments
 //! go to the lower-numbered one.
 //!
+//! Sections. A smooth joint's section is 2 lambda min(r1, r2) (PFC), so the sections of the
+//! contacts across a joint add up to whatever the packing makes of them: 1.23-1.27 times the
+//! joint's length for a cut random packing (a surface disc touches across more than once per
+//! diameter), and then a set stiffness per area kn is not the joint's stiffness per length.
+//! [`World::normalize_joint_sections`] scales every section of a joint by one factor, chosen so
+//! that the contacts carrying load at that moment add up to the joint's length (the polyline's
+//! arc length); contacts that form across it later get the same factor. One factor rather than
+//! a tributary length per contact: each contact's section keeps PFC's proportionality to its
+//! discs' size, a section is fixed for the contact's life (the energy books hold, and no force
+//! jumps when a neighbour forms or goes, as it would if tributaries were shared out again), and
+//! the joint's sum is exact at the reference state either way.
+//!
 //! Existing contacts across a new joint are re-made as smooth joints when it is added (the "cut"
 //! method; a bond across the cut is removed without a crack record). Joint-side checking can be
 //! switched off (`set_joint_side_checking(false)`): contacts formed from then on get their law from
@@ -27,7 +39,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{Law, Pair};
+use crate::contact::{ContactLaw, ContactState, Law, Pair};
 use crate::error::{Error, Result};
 use crate::particles::Particles;
 use crate::world::World;
@@ -40,6 +52,14 @@ pub struct Joint {
     pub points: Vec<[f64; 2]>,
     /// Index of its smooth-joint law.
     pub law: u16,
+    /// Factor on the law's section 2 lambda min(r1, r2) of every contact across this joint (1,
+    /// PFC's, until [`World::normalize_joint_sections`] sets it; see the module header).
+    #[serde(default = "unit_scale")]
+    pub section_scale: f64,
+}
+
+fn unit_scale() -> f64 {
+    1.0
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -219,7 +239,7 @@ impl Joints {
     /// The law and joint normal (oriented from a's side into b's) of a new contact between a
     /// and b if a joint separates them and joint-side checking is on.
     #[inline]
-    pub(crate) fn across(&self, p: &Particles, a: usize, b: usize) -> Option<(u16, [f64; 2])> {
+    pub(crate) fn across(&self, p: &Particles, a: usize, b: usize) -> Option<(u16, [f64; 2], f64)> {
         if !self.checking {
             return None;
         }
@@ -232,7 +252,8 @@ impl Joints {
         let joint = self.list.get(j)?;
         let n = normal_at(&joint.points, contact_point(p, a, b));
         let b_on_side_2 = (sb >> j) & 1 == 1;
-        Some((joint.law, if b_on_side_2 { n } else { [-n[0], -n[1]] }))
+        let nj = if b_on_side_2 { n } else { [-n[0], -n[1]] };
+        Some((joint.law, nj, joint.section_scale))
     }
 
     pub(crate) fn check(&self, n_particles: usize, laws: &[Law]) -> Result<()> {
@@ -246,6 +267,9 @@ impl Joints {
             validate_polyline(&j.points)?;
             if !matches!(laws.get(j.law as usize), Some(Law::SmoothJoint(_))) {
                 return Err(Error::invalid("joints", "a joint refers to a missing law"));
+            }
+            if !(j.section_scale.is_finite() && j.section_scale > 0.0) {
+                return Err(Error::invalid("joints", "a section scale is not > 0"));
             }
         }
         Ok(())
@@ -281,6 +305,7 @@ impl World {
         self.joints.list.push(Joint {
             points: polyline.to_vec(),
             law: l,
+            section_scale: 1.0,
         });
         if self.joints.checking {
             // Contacts that already cross the new joint become smooth joints now.
@@ -288,14 +313,14 @@ impl World {
                 let [a, b] = self.pp.ids[c];
                 let (a, b) = (a as usize, b as usize);
                 let lowest = (self.joints.sides[a] ^ self.joints.sides[b]).trailing_zeros();
-                if let Some((_, nj)) = self.joints.across(p, a, b) {
+                if let Some((_, nj, scale)) = self.joints.across(p, a, b) {
                     if lowest as usize == j {
                         let pair = Pair::Particles {
                             ra: p.r[a],
                             rb: p.r[b],
                         };
                         self.pp.law[c] = l;
-                        self.pp.state[c] = self.laws[l as usize].new_joint_state(pair, nj);
+                        self.pp.state[c] = self.laws[l as usize].new_joint_state(pair, nj, scale);
                     }
                 }
             }
@@ -303,6 +328,86 @@ impl World {
         // The time step must see the new stiffnesses.
         self.dirty = true;
         Ok(j)
+    }
+
+    /// Scale the sections of joint `joint`'s contacts so that those carrying load now (bonded,
+    /// or closed) add up to the joint's length, the polyline's arc length (t = 1 m); contacts
+    /// that form across it later get the same factor (module header, "Sections"). Each
+    /// contact keeps its closure and its shear stress, so its forces change by the factor's
+    /// ratio: call it at a reference state (a seated or consolidated joint), before the
+    /// loading the joint is measured in. Calling it again re-scales from the law's own
+    /// sections. Returns the factor; an error if the joint does not exist or no contact
+    /// across it carries load.
+    pub fn normalize_joint_sections(&mut self, joint: usize) -> Result<f64> {
+        let Some(jt) = self.joints.list.get(joint) else {
+            return Err(Error::invalid(
+                "joint",
+                format!("{joint} does not exist ({} joints)", self.joints.list.len()),
+            ));
+        };
+        let l = jt.law;
+        let Law::SmoothJoint(law) = &self.laws[l as usize] else {
+            return Err(Error::invalid("joints", "a joint refers to a missing law"));
+        };
+        let length: f64 = jt
+            .points
+            .windows(2)
+            .map(|s| {
+                let e = sub(s[1], s[0]);
+                (e[0] * e[0] + e[1] * e[1]).sqrt()
+            })
+            .sum();
+        let p = &self.particles;
+        let sides = &self.joints.sides;
+        // Contacts of this joint: its law, across it, and it the lowest joint between them (the
+        // rule `across` assigns by). Summed in contact order: deterministic.
+        let mine: Vec<usize> = (0..self.pp.len())
+            .filter(|&c| {
+                let [a, b] = self.pp.ids[c];
+                let diff = sides[a as usize] ^ sides[b as usize];
+                self.pp.law[c] == l && diff != 0 && diff.trailing_zeros() as usize == joint
+            })
+            .collect();
+        let natural = |c: usize| {
+            let [a, b] = self.pp.ids[c];
+            2.0 * law.sj_rmul * p.r[a as usize].min(p.r[b as usize])
+        };
+        let loaded: f64 = mine
+            .iter()
+            .filter(|&&c| match &self.pp.state[c] {
+                ContactState::SmoothJoint(s) => law.active(s),
+                _ => false,
+            })
+            .map(|&c| natural(c))
+            .sum();
+        if loaded <= 0.0 {
+            return Err(Error::invalid(
+                format!("joint {joint}"),
+                "no contact across it carries load: seat the joint before normalising its \
+                 sections",
+            ));
+        }
+        let scale = length / loaded;
+        for &c in &mine {
+            let area = scale * natural(c);
+            if let ContactState::SmoothJoint(s) = &mut self.pp.state[c] {
+                s.fs *= area / s.area;
+                s.area = area;
+            }
+        }
+        self.joints.list[joint].section_scale = scale;
+        // The time step must see the new stiffnesses.
+        self.dirty = true;
+        Ok(scale)
+    }
+
+    /// The section factor of joint `joint` (1 until normalised).
+    pub fn joint_section_scale(&self, joint: usize) -> Result<f64> {
+        self.joints
+            .list
+            .get(joint)
+            .map(|j| j.section_scale)
+            .ok_or_else(|| Error::invalid("joint", format!("{joint} does not exist")))
     }
 
     /// Switch joint-side checking on or off for contacts formed from now on.

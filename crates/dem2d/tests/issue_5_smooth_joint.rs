@@ -553,3 +553,81 @@ fn block_rises_by_tan_psi_per_unit_slip() {
         );
     }
 }
+
+// Section normalisation. Four pairs of discs of radius R stacked across the joint y = R at
+// x = 0, 2R, 4R, 6R, each pair overlapping by 1 um (b above), and a joint polyline 10R long: the
+// PFC sections 2R add up to 8R, so the factor is 10R / 8R = 1.25 and every section becomes 2.5R.
+// Each contact keeps its closure and shear stress, so Fn = kn (1.25 A) delta. A fifth pair that
+// touches only later gets the same factor. A joint with no loaded contact, or a missing one, is
+// an error. Exact arithmetic apart from the sum of four sections (1e-15).
+#[test]
+fn normalized_sections_add_up_to_the_joint_length() {
+    let mut w = World::new(params(|q| {
+        q.local_damping = 0.0;
+        q.timestep = TimeStep::Fixed(DT);
+    }))
+    .unwrap();
+    let xs = [0.0, 2.0 * R, 4.0 * R, 6.0 * R, 9.0 * R];
+    let (mut x, mut y) = (vec![], vec![]);
+    for (k, &xi) in xs.iter().enumerate() {
+        // The last pair starts 1 um apart: it touches only once its top disc has moved down.
+        let gap = if k == 4 { 1e-6 } else { -1e-6 };
+        x.extend([xi, xi]);
+        y.extend([0.0, 2.0 * R + gap]);
+    }
+    let n = x.len();
+    w.add_particles(&x, &y, &vec![R; n], &vec![2650.0; n], &vec![0; n])
+        .unwrap();
+    w.define_law("rock", "linear", &lin(1e6, 1e6, 0.5)).unwrap();
+    w.define_law("joint", "smooth_joint", &joint_params(&[]))
+        .unwrap();
+    w.set_default_law("rock").unwrap();
+    let j = w.add_joint(&[[-R, R], [9.0 * R, R]], "joint").unwrap();
+    for i in 0..n {
+        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+    }
+    let err = w.normalize_joint_sections(j).unwrap_err();
+    assert!(err.to_string().contains("carries load"), "{err}");
+    assert!(w.normalize_joint_sections(1).is_err());
+    assert_eq!(w.joint_section_scale(j).unwrap(), 1.0);
+    // Each stacked pair closes by 1 um more in its first step (b moves down at 1 mm/s).
+    for k in 0..4 {
+        w.particles.vy[2 * k + 1] = -1e-3;
+    }
+    w.cycle(1).unwrap();
+    let fns = |w: &World| -> Vec<f64> {
+        (0..w.pp.len())
+            .map(|c| w.laws[w.pp.law[c] as usize].normal_shear(&w.pp.state[c]).0)
+            .collect()
+    };
+    let before = fns(&w);
+    let scale = w.normalize_joint_sections(j).unwrap();
+    assert!((scale - 1.25).abs() < 1e-15, "{scale}");
+    let after = fns(&w);
+    let mut loaded = 0;
+    for c in 0..w.pp.len() {
+        // Neighbours on one side (2R apart) are rock candidates.
+        let dem2d::ContactState::SmoothJoint(s) = &w.pp.state[c] else {
+            continue;
+        };
+        assert!((s.area - 2.5 * R).abs() < 1e-15);
+        if before[c] > 0.0 {
+            loaded += 1;
+            assert!((after[c] / before[c] - 1.25).abs() < 1e-12);
+        }
+    }
+    assert_eq!(loaded, 4);
+    // The fifth pair closes: its top disc moves down 2 um.
+    for k in 0..4 {
+        w.particles.vy[2 * k + 1] = 0.0;
+    }
+    w.particles.vy[9] = -1e-3;
+    w.cycle(2000).unwrap();
+    let last = (0..w.pp.len())
+        .find(|&c| w.pp.ids[c] == [8, 9])
+        .expect("the fifth pair is a candidate");
+    let dem2d::ContactState::SmoothJoint(s) = &w.pp.state[last] else {
+        panic!("a joint contact")
+    };
+    assert!(s.delta > 0.0 && (s.area - 2.5 * R).abs() < 1e-15);
+}

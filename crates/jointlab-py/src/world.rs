@@ -467,6 +467,18 @@ impl PyWorld {
         self.inner.add_joint(&pts, law).map_err(to_py)
     }
 
+    /// Scale the sections of joint `joint`'s contacts so that those carrying load now add up to
+    /// its length (the polyline's arc length); later contacts across it get the same factor.
+    /// Returns the factor (docs/models/smooth_joint.md, "Sections").
+    fn normalize_joint_sections(&mut self, joint: usize) -> PyResult<f64> {
+        self.inner.normalize_joint_sections(joint).map_err(to_py)
+    }
+
+    /// The section factor of joint `joint` (1 until normalised).
+    fn joint_section_scale(&self, joint: usize) -> PyResult<f64> {
+        self.inner.joint_section_scale(joint).map_err(to_py)
+    }
+
     /// Per particle, bit j set when it is recorded on side 2 (left of the polyline's direction,
     /// above a profile given left to right) of joint j.
     #[getter]

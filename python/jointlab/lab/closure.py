@@ -145,9 +145,12 @@ def load_closure(
     width, height = spec.width, spec.height
     v = loading.platen_velocity(height)
     seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    if js.normalize_sections() != 1.0:
+        # The joint's forces changed by the factor: seat it again on its own sections.
+        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
     start_stress = joint_normal_force(w, js.upper) / js.length
     gauge = JointGauge(w, js.polyline, js.upper, loading.gauge_band * (spec.r_min + spec.r_max))
-    expected = RigidBlockClosure(w, js.polyline, js.upper, law, js.length)
+    expected = RigidBlockClosure(w, js.polyline, js.upper, law, js.length, js.section_scale)
     start_contacts = len(joint_contact_closures(w, js.upper, law))
     start_bonds = w.bond_counts()[0]
     d0 = w.wall_displacements.copy()
@@ -259,6 +262,7 @@ def summarize(cfg: ClosureConfig, js: JointedSpecimen, run: ClosureRun) -> dict:
         "set_law_max_deviation_fraction": float(dev_set[np.argmax(np.abs(dev_set))]),
         "set_law_deviation_at_peak_fraction": float(dev_set[-1]),
         "joint_area_fraction": run.expected.area_fraction,
+        "joint_section_scale": js.section_scale,
         "rigid_block_initial_stiffness_pa_per_m": _tangent(run.expected),
         "rigid_block_max_deviation_fraction": float(dev_exp[np.argmax(np.abs(dev_exp))]),
         "joint_contacts_start": run.start_contacts,

@@ -1,7 +1,7 @@
 """What a closure test of a discrete smooth joint should measure (issue 5, item 5).
 
-Each contact across the joint carries Fn = A sigma_j(delta) (MODELS.md section 3): A = 2 lambda
-min(r1, r2) (t = 1 m), sigma_j the set closure law, delta the closure since that pair touched.
+Each contact across the joint carries Fn = A sigma_j(delta) (MODELS.md section 3): A = 2 s lambda
+min(r1, r2) (t = 1 m, s the joint's section factor, 1 for PFC's sections), sigma_j the set closure law, delta the closure since that pair touched.
 If the two blocks approach each other by D without deforming, pair i, touching at approach D_i,
 has delta_i = c_i (D - D_i), c_i the vertical component of the joint normal at its contact,
 and the platen stress is
@@ -62,14 +62,23 @@ def _vertical_normal(polyline: np.ndarray, x: np.ndarray) -> np.ndarray:
 class RigidBlockClosure:
     """The closure curve a joint's contacts give when its two blocks approach rigidly.
 
-    Built from the world as it is at the start of loading: the pairs in contact across the
+    Built from the world as it is at the start of loading (``section_scale``: the joint's
+    section factor, :meth:`JointedSpecimen.normalize_sections`): the pairs in contact across the
     joint (their closure delta_0 read back from their force through the law, so D_i =
     -delta_0 / c_i) and every other pair across that the approach can bring into contact
     (D_i from the geometry: the vertical gap at which the discs touch). Approach D is measured
     from that state, closing positive.
     """
 
-    def __init__(self, world, polyline, upper, law: SmoothJointConfig, length: float):
+    def __init__(
+        self,
+        world,
+        polyline,
+        upper,
+        law: SmoothJointConfig,
+        length: float,
+        section_scale: float = 1.0,
+    ):
         if length <= 0:
             raise JointlabError(f"joint length must be > 0, got {length}")
         self.law, self.length = law, float(length)
@@ -98,7 +107,7 @@ class RigidBlockClosure:
         con = world.contacts()
         ca, cb = con["a"], con["b"]
         across = up[ca] != up[cb]
-        area_now = 2 * law.sj_rmul * np.minimum(r[ca], r[cb])
+        area_now = section_scale * 2 * law.sj_rmul * np.minimum(r[ca], r[cb])
         delta0 = law_closure(law, con["normal_force"][across] / area_now[across])
         key = {
             (min(i, j), max(i, j)): d
@@ -110,7 +119,7 @@ class RigidBlockClosure:
             if d0 is not None and d0 > 0:
                 d_form[k] = -d0 / c[k]
                 loaded[k] = True
-        self.area = 2 * law.sj_rmul * np.minimum(r[a], r[b])
+        self.area = section_scale * 2 * law.sj_rmul * np.minimum(r[a], r[b])
         self.cos = c
         self.d_form = d_form
         self.loaded = loaded

@@ -194,6 +194,9 @@ def _setup(cfg: ShearConfig, base_dir: Path | None, progress) -> tuple:
     gauge = ShearGauge(js.joint, js.length, centres, radius, sign)
     log("consolidation under the normal stress", force=True)
     steps = consolidate(w, box, cfg)
+    if js.normalize_sections() != 1.0:
+        # The joint's forces changed by the factor: consolidate again on its own sections.
+        steps += consolidate(w, box, cfg)
     box.start_shearing(w, cfg.velocity())
     state = {
         "box": dataclasses.asdict(box),
@@ -205,6 +208,7 @@ def _setup(cfg: ShearConfig, base_dir: Path | None, progress) -> tuple:
         "sign": sign,
         "specimen": js.summary(),
         "consolidation_steps": steps,
+        "joint_section_scale": js.section_scale,
         # Bonds when shearing starts (those cut by the joint are not counted as broken).
         "bonds_at_start": w.bond_counts()[0],
         "last_displacement_m": 0.0,

@@ -49,6 +49,20 @@ class JointedSpecimen:
         """Projected length of the joint on x (m): the length shear stresses are taken over."""
         return float(self.polyline[-1, 0] - self.polyline[0, 0])
 
+    def normalize_sections(self) -> float:
+        """With ``sj_sections = "joint_length"``: scale the joint's contact sections so that
+        those carrying load now add up to the joint's length (engine
+        ``World.normalize_joint_sections``); returns the factor (1 with ``"disc"``). Call it at
+        the reference state of a test: a seated or consolidated joint."""
+        if self.config.law.sj_sections == "disc":
+            return 1.0
+        return float(self.world.normalize_joint_sections(self.joint))
+
+    @property
+    def section_scale(self) -> float:
+        """The joint's section factor now (1 until normalised)."""
+        return float(self.world.joint_section_scale(self.joint))
+
     def contacts_across(self) -> int:
         """Contacts between discs on opposite sides of the joint, now."""
         c = self.world.contacts()

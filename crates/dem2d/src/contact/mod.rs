@@ -205,11 +205,12 @@ impl Law {
     }
 
     /// The state of a new contact across a joint whose normal, oriented from a's side into
-    /// b's, is `nj`. Only smooth-joint laws use the normal.
+    /// b's, is `nj`, and whose section is `scale` times the law's own (the joint's factor).
+    /// Only smooth-joint laws use them.
     #[inline]
-    pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2]) -> ContactState {
+    pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> ContactState {
         match self {
-            Law::SmoothJoint(l) => ContactState::SmoothJoint(l.new_joint_state(pair, nj)),
+            Law::SmoothJoint(l) => ContactState::SmoothJoint(l.new_joint_state(pair, nj, scale)),
             _ => self.new_state(pair),
         }
     }

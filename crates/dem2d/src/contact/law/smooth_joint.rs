@@ -369,8 +369,10 @@ impl SmoothJointLaw {
         Ok(())
     }
 
-    /// The state of a new contact whose joint normal, oriented from a's side into b's, is `nj`.
-    pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2]) -> SmoothJointState {
+    /// The state of a new contact whose joint normal, oriented from a's side into b's, is `nj`,
+    /// with `scale` times the law's section 2 lambda min(r1, r2) (the joint's section factor,
+    /// 1 unless `World::normalize_joint_sections` set it).
+    pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> SmoothJointState {
         let r = match pair {
             Pair::Particles { ra, rb } => ra.min(rb),
             Pair::Wall { r } => r,
@@ -378,7 +380,7 @@ impl SmoothJointLaw {
         SmoothJointState {
             delta: 0.0,
             fs: 0.0,
-            area: 2.0 * self.sj_rmul * r,
+            area: scale * 2.0 * self.sj_rmul * r,
             nj: [nj[0] as f32, nj[1] as f32],
             bonded: false,
             geo: 0.0,
@@ -561,7 +563,7 @@ impl ContactLaw for SmoothJointLaw {
     /// A state with the joint normal along +y: only for stiffness estimates; the assignment rule
     /// creates real contacts with [`SmoothJointLaw::new_joint_state`].
     fn new_state(&self, pair: Pair) -> SmoothJointState {
-        self.new_joint_state(pair, [0.0, 1.0])
+        self.new_joint_state(pair, [0.0, 1.0], 1.0)
     }
 
     #[inline]
