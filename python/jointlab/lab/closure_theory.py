@@ -1,7 +1,8 @@
 """What a closure test of a discrete smooth joint should measure (issue 5, item 5).
 
-Each contact across the joint carries Fn = A sigma_j(delta) (MODELS.md section 3): A = 2 s lambda
-min(r1, r2) (t = 1 m, s the joint's section factor, 1 for PFC's sections), sigma_j the set closure law, delta the closure since that pair touched.
+Each contact across the joint carries Fn = A sigma_j(delta) (MODELS.md section 3): A = 2 s
+lambda min(r1, r2) (t = 1 m, s the joint's section factor, 1 for PFC's sections), sigma_j the
+set closure law, delta the closure since that pair touched.
 If the two blocks approach each other by D without deforming, pair i, touching at approach D_i,
 has delta_i = c_i (D - D_i), c_i the vertical component of the joint normal at its contact,
 and the platen stress is
