@@ -60,8 +60,16 @@ fn set_v(w: &mut World, i: usize, v: [f64; 2]) {
 
 #[test]
 fn contact_state_stays_small() {
-    // The parallel bond's state (40 bytes) already sets the enum's size; the joint must not grow it.
-    assert!(std::mem::size_of::<dem2d::contact::SmoothJointState>() <= 40);
+    eprintln!(
+        "sizes: ContactState {} LinearState {} ParallelBondState {} SmoothJointState {}",
+        std::mem::size_of::<dem2d::ContactState>(),
+        std::mem::size_of::<dem2d::contact::LinearState>(),
+        std::mem::size_of::<dem2d::contact::ParallelBondState>(),
+        std::mem::size_of::<dem2d::contact::SmoothJointState>()
+    );
+    // The parallel bond's state (40 bytes) sets the enum's size; the joint's (48 bytes, with the
+    // geometric mode's force across) is boxed so that it does not grow every contact's slot.
+    assert!(std::mem::size_of::<dem2d::contact::SmoothJointState>() <= 48);
     assert!(std::mem::size_of::<dem2d::ContactState>() <= 48);
 }
 

@@ -89,7 +89,8 @@ fn head_on_geometric_normal_force_is_kn_a_times_extent_overlap() {
             let u = ((2.0 * R - dist) / g).min(1.0);
             let (ww, dw) = (smoothstep(u), smoothstep_slope(u));
             let scale = KN * A * g;
-            let expect = scale * ww;
+            // Reported: the force across the joint, F_b . n_j (the ramp's own term included).
+            let expect = scale * (ww - 0.5 * u * dw + 0.5 * dw * before / dist);
             let tol = (F32_REL + 1.0 / 65535.0) * scale;
             assert!(
                 (fn_ - expect).abs() <= tol,
@@ -197,8 +198,16 @@ fn sliding_disc_carries_kn_a_d_on_every_disc_it_meets_only_in_geometric_mode() {
                     assert!(law.active(st));
                     // The creation ramp: the share W(u), u = s / D, s = 2R - d the discs'
                     // overlap, D their extent overlap; the state keeps 1 - W to 1/65535.
-                    let s = 2.0 * R - (dx * dx + dy * dy).sqrt();
-                    let expect = KN * A * d * smoothstep(s / d);
+                    // Reported: the force across, kn A D [W - u W'/2 + (W'/2) n . n_j] (c = 0).
+                    let dist = (dx * dx + dy * dy).sqrt();
+                    let s = 2.0 * R - dist;
+                    let (u, cos) = (s / d, dy.abs() / dist); // n . n_j, both across
+                    let (ww, dw) = if u >= 1.0 {
+                        (1.0, 0.0)
+                    } else {
+                        (smoothstep(u), smoothstep_slope(u))
+                    };
+                    let expect = KN * A * d * (ww - 0.5 * u * dw + 0.5 * dw * cos);
                     let tol = (F32_REL + 1.0 / 65535.0) * KN * A * d;
                     assert!((fn_ - expect).abs() <= tol, "disc {i}: {fn_} vs {expect}");
                 } else {
@@ -212,9 +221,17 @@ fn sliding_disc_carries_kn_a_d_on_every_disc_it_meets_only_in_geometric_mode() {
                 "geom {geom}: disc {i} touched for {n} steps, {steps_in_contact} expected"
             );
         }
+        // The full kn A D at the window's centre. Geometric: the force across peaks 4.5e-6 above
+        // it next to the centre, where u is just below 1 (the ramp's own term W' (n . n_j - u) / 2,
+        // second order in the lateral offset): within the per-step check's tolerance above.
         let carried = if geom == 1.0 { KN * A * d } else { 0.0 };
+        let tol = if geom == 1.0 {
+            F32_REL + 1.0 / 65535.0
+        } else {
+            F32_REL
+        };
         for f in fn_max {
-            assert!((f - carried).abs() <= F32_REL * KN * A * d, "{fn_max:?}");
+            assert!((f - carried).abs() <= tol * KN * A * d, "{fn_max:?}");
         }
     }
 }
@@ -277,11 +294,13 @@ fn bonded_geometric_joint_breaks_in_shear_at_cohesion_plus_friction() {
     let mut broke_at = None;
     for k in 1..=2700u64 {
         w.cycle(1).unwrap();
-        assert!((forces(&w).0 - 100.0).abs() < F32_REL * 100.0);
         if !w.cracks.is_empty() {
             broke_at = Some(k);
             break;
         }
+        // While bonded (no ramp). Once broken, the pair, 2.6 um off head-on, is on the creation
+        // ramp's outer edge, where the force across has the ramp's own term (3e-7 of it here).
+        assert!((forces(&w).0 - 100.0).abs() < F32_REL * 100.0);
     }
     assert_eq!(broke_at, Some((strength / 5.0).ceil() as u64));
     assert_eq!(w.cracks[0].mode, CrackMode::Shear);

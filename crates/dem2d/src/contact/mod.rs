@@ -156,11 +156,15 @@ pub enum Law {
 }
 
 /// The persistent state of one contact; the variant matches the contact's [`Law`].
+///
+/// The smooth joint's state (48 bytes) is boxed: joint contacts are a small share of any
+/// specimen, and unboxed it would make every contact's slot, the linear and bonded ones
+/// included, 56 bytes instead of 48 (the parallel bond's 40 plus the tag).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub enum ContactState {
     Linear(LinearState),
     ParallelBond(ParallelBondState),
-    SmoothJoint(SmoothJointState),
+    SmoothJoint(Box<SmoothJointState>),
 }
 
 /// Names accepted by [`Law::from_params`].
@@ -200,7 +204,7 @@ impl Law {
         match self {
             Law::Linear(l) => ContactState::Linear(l.new_state(pair)),
             Law::ParallelBond(l) => ContactState::ParallelBond(l.new_state(pair)),
-            Law::SmoothJoint(l) => ContactState::SmoothJoint(l.new_state(pair)),
+            Law::SmoothJoint(l) => ContactState::SmoothJoint(Box::new(l.new_state(pair))),
         }
     }
 
@@ -210,7 +214,9 @@ impl Law {
     #[inline]
     pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> ContactState {
         match self {
-            Law::SmoothJoint(l) => ContactState::SmoothJoint(l.new_joint_state(pair, nj, scale)),
+            Law::SmoothJoint(l) => {
+                ContactState::SmoothJoint(Box::new(l.new_joint_state(pair, nj, scale)))
+            }
             _ => self.new_state(pair),
         }
     }

@@ -192,9 +192,10 @@ pub struct SmoothJointLaw {
     tan_phi: f64,
 }
 
-/// Per-contact state, 40 bytes (no larger than the parallel bond's, so the contact state enum
-/// does not grow): the joint normal in f32 (a direction fixed at creation; 1e-7 is far below any
-/// geometric tolerance of a packing) leaves room for the bond flag and the geometric closure.
+/// Per-contact state, 48 bytes, boxed in `ContactState` (so the enum stays at the parallel
+/// bond's 40 plus its tag): the joint normal in f32 (a direction fixed at creation; 1e-7 is far
+/// below any geometric tolerance of a packing), the bond flag, and the geometric mode's closure
+/// reference, ramp share and force across.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SmoothJointState {
     /// Accumulated closure delta (m), closing positive; < 0 only while bonded (tension).
@@ -217,6 +218,14 @@ pub struct SmoothJointState {
     /// that the strain energy and the reported normal force carry the ramp (1.5e-5 resolution).
     #[serde(default)]
     pub ramp_cut: u16,
+    /// Geometric mode, unbonded, on the creation ramp at the last force pass: the force the pair
+    /// exerts across the joint, F . n_j through the centres (the ramp's own term included), which
+    /// the Coulomb limit is taken from and which is reported as the normal force. Off the ramp
+    /// (and always in incremental mode) false and 0: the normal force is A sigma_n(delta).
+    #[serde(default)]
+    pub on_ramp: bool,
+    #[serde(default)]
+    pub fn_across: f64,
 }
 
 impl SmoothJointState {
@@ -385,6 +394,8 @@ impl SmoothJointLaw {
             bonded: false,
             geo: 0.0,
             ramp_cut: 0,
+            on_ramp: false,
+            fn_across: 0.0,
         }
     }
 
@@ -397,6 +408,8 @@ impl SmoothJointLaw {
             let n = s.normal();
             s.geo = (ra + rb - (dx * n[0] + dy * n[1])) as f32;
             s.ramp_cut = 0;
+            s.on_ramp = false;
+            s.fn_across = 0.0;
         }
     }
 
@@ -413,11 +426,14 @@ impl SmoothJointLaw {
         }
     }
 
-    /// Normal force (compression positive) of a state; in geometric mode the ramped share
-    /// W A sigma_n(delta) (the part along n_j of a pair inside its ramp also has the ramp's own
-    /// term, which only the force pass, knowing the positions, computes).
+    /// Normal force (compression positive) of a state: A sigma_n(delta); in geometric mode, for a
+    /// pair on its creation ramp, the force across the joint the last force pass applied and
+    /// took the Coulomb limit from (`fn_across`, the ramp's own term included).
     #[inline]
     pub fn normal_force(&self, s: &SmoothJointState) -> f64 {
+        if s.on_ramp {
+            return s.fn_across;
+        }
         if !s.bonded && s.delta <= 0.0 {
             return 0.0;
         }
@@ -428,21 +444,30 @@ impl SmoothJointLaw {
     /// minus the gradient of U = A W(u) e(delta) with u = s / g (see `RAMP_STIFFNESS`):
     ///   F_b = A [W sigma - e W' s / g^2] n_j + A [e W' / g] n
     /// (d delta / d x_b = d g / d x_b = -n_j, d s / d x_b = -n; the contact's own closure c is a
-    /// constant). `ext` is g, unrounded.
+    /// constant), as its two coefficients (along n_j, along n), and the force across the joint
+    /// F_b . n_j. `ext` is g, unrounded.
+    #[inline]
+    fn ramped(&self, s: &SmoothJointState, r: Ramp, g: &Geometry, ext: f64) -> (f64, f64, f64) {
+        let n = s.normal();
+        let (sigma, e) = (self.closure.stress(s.delta), self.closure.energy(s.delta));
+        let along_nj = s.area * (r.w * sigma - e * r.dw * g.overlap / (ext * ext));
+        let along_n = s.area * e * r.dw / ext;
+        let across = along_nj + along_n * (g.n[0] * n[0] + g.n[1] * n[1]);
+        (along_nj, along_n, across)
+    }
+
+    /// The ramped force of `ramped` on b, and the shear force along t_j.
     #[inline]
     fn set_ramped_force(
         &self,
         out: &mut LawOutput,
         s: &SmoothJointState,
-        r: Ramp,
+        c: (f64, f64),
         g: &Geometry,
-        ext: f64,
     ) {
         let n = s.normal();
         let t = [-n[1], n[0]];
-        let (sigma, e) = (self.closure.stress(s.delta), self.closure.energy(s.delta));
-        let along_nj = s.area * (r.w * sigma - e * r.dw * g.overlap / (ext * ext));
-        let along_n = s.area * e * r.dw / ext;
+        let (along_nj, along_n) = c;
         out.f = [s.fs * t[0], s.fs * t[1]];
         out.f_central = [
             along_nj * n[0] + along_n * g.n[0],
@@ -611,6 +636,8 @@ impl ContactLaw for SmoothJointLaw {
         if s.delta <= 0.0 {
             // Open joint: no force, and no shear memory when it closes again.
             s.fs = 0.0;
+            s.on_ramp = false;
+            s.fn_across = 0.0;
             self.book_release(&mut out, held, s);
             return out;
         }
@@ -620,8 +647,10 @@ impl ContactLaw for SmoothJointLaw {
         } else {
             FULL
         };
+        // On the ramp the pair presses across the joint with more than W A sigma_n (the ramp's
+        // own term, the gradient of W): friction is limited by that actual force.
         let fn_before = if r.on {
-            r.w * self.closure.stress(s.delta) * s.area
+            self.ramped(s, r, g, ext).2
         } else {
             self.closure.stress(s.delta) * s.area
         };
@@ -638,9 +667,14 @@ impl ContactLaw for SmoothJointLaw {
         }
         if r.on {
             s.ramp_cut = r.cut;
-            self.set_ramped_force(&mut out, s, r, g, ext);
+            let (along_nj, along_n, across) = self.ramped(s, r, g, ext);
+            s.on_ramp = true;
+            s.fn_across = across;
+            self.set_ramped_force(&mut out, s, (along_nj, along_n), g);
         } else {
             s.ramp_cut = 0;
+            s.on_ramp = false;
+            s.fn_across = 0.0;
             let fn_ = self.closure.stress(s.delta) * s.area;
             self.set_force(&mut out, fn_, s.fs, n, t);
         }
@@ -660,6 +694,8 @@ impl ContactLaw for SmoothJointLaw {
         s.fs = 0.0;
         s.geo = 0.0;
         s.ramp_cut = 0;
+        s.on_ramp = false;
+        s.fn_across = 0.0;
     }
 
     #[inline]
