@@ -8,9 +8,9 @@ removed by its fit, so for blocks that approach rigidly each contact's closure i
 closure D less the gap it had to close first, and the platen stress is
 sigma(D) = sum_i A_i sigma_law(D - D_i) / L. Where the contact sections tile the joint
 (sum A_i = L) and no gap closes, that is the set law itself: two aligned rows of equal discs.
-A cut random packing has sum A_i / L = 1.2-1.3 at the start with PFC's sections; the default
-section normalisation (sj_sections = "joint_length") scales them to exactly 1 at the seated
-state. Pairs still close gaps as it loads, so its curve follows the rigid-block sum and is
+A cut random packing has sum A_i / L = 1.2-1.3 at the start with PFC's sections; the section
+normalisation (sj_sections = "joint_length", set in the example) scales them to exactly 1 at the
+seated state. Pairs still close gaps as it loads, so its curve follows the rigid-block sum and is
 stiffer than the set law.
 """
 
@@ -41,6 +41,7 @@ LAW = SmoothJointConfig(
     sj_bb_vm="0.397 mm",
     sj_bb_kwall="100 GPa/m",
     sj_bb_dmax="0.3 mm",
+    sj_sections="joint_length",
 )
 SIGMA_DMAX = 6e9 * 0.3e-3 / (1 - 0.3 / 0.397)  # 7.367 MPa: the law reaches d_max here
 # Strong bonds: the closure test is about the joint, the rock must not crack.
@@ -205,7 +206,7 @@ def test_random_cut_joint_follows_its_contacts(quick_run):
     # Against the rigid-block sum over this joint's own contacts (test_rigid_block_sum_by_hand
     # checks that sum): within 3% over the loaded range.
     assert abs(summary["rigid_block_max_deviation_fraction"]) < TOL
-    # Sections normalised (sj_sections = "joint_length", the default): the PFC sections of the
+    # Sections normalised (sj_sections = "joint_length", set in the example): the PFC sections
     # pairs loaded at the seated start add up to 1.1-1.4 times the joint (measured 1.234, factor
     # 0.810), the factor makes them exactly 1, so the initial stiffness is the set k_ini
     # (measured 5.99 GPa/m, -0.14%; 3% is the issue's tolerance).

@@ -49,12 +49,13 @@ class SmoothJointConfig(BaseModel):
     ``sj_geom = 1``; docs/models/smooth_joint.md, "Closure modes", has the lab numbers). Not for
     a cut specimen, whose discs straddle the joint line.
 
-    ``sj_sections``: ``"joint_length"`` (default) scales every contact's section 2 sj_rmul
+    ``sj_sections``: ``"joint_length"`` scales every contact's section 2 sj_rmul
     min(r1, r2) by one factor per joint, set when the lab test has seated (closure) or
     consolidated (shear) the joint, so that the contacts then carrying load add up to the joint's
     length: the joint's stiffness per length is then the set one (a cut random packing's
     sections add up to 1.2-1.3 times its length). Contacts that form later get the same factor.
-    ``"disc"``: PFC's sections, unscaled. docs/models/smooth_joint.md, "Sections".
+    ``"disc"`` (default for now): PFC's sections, unscaled. docs/models/smooth_joint.md,
+    "Sections", says why "joint_length" is not yet the default.
     """
 
     model_config = _STRICT
@@ -74,7 +75,7 @@ class SmoothJointConfig(BaseModel):
     sj_bb_kwall: StiffnessPerArea | None = Field(default=None, gt=0)
     sj_bb_dmax: Length | None = Field(default=None, gt=0)
     sj_closure: Literal["incremental", "geometric"] = "incremental"
-    sj_sections: Literal["joint_length", "disc"] = "joint_length"
+    sj_sections: Literal["joint_length", "disc"] = "disc"
 
     @model_validator(mode="after")
     def _normal_stiffness(self) -> SmoothJointConfig:
