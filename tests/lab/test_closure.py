@@ -207,8 +207,9 @@ def test_random_cut_joint_follows_its_contacts(quick_run):
     # checks that sum): within 3% over the loaded range.
     assert abs(summary["rigid_block_max_deviation_fraction"]) < TOL
     # Sections normalised (sj_sections = "joint_length", set in the example): the PFC sections
-    # of the pairs loaded at the seated start add up to 1.1-1.4 times the joint (measured 1.234, factor
-    # 0.810), the factor makes them exactly 1, so the initial stiffness is the set k_ini
+    # of the pairs loaded at the seated start add up to 1.1-1.4 times the joint (measured 1.234,
+    # factor
+    # 0.810); the factor makes them exactly 1, so the initial stiffness is the set k_ini
     # (measured 5.99 GPa/m, -0.14%; 3% is the tolerance).
     assert 1 / 1.4 < summary["joint_section_scale"] < 1 / 1.1
     assert summary["joint_area_fraction"] == pytest.approx(1.0, rel=1e-9)
