@@ -229,6 +229,8 @@ impl World {
         self.max_disp2 = 0.0;
         self.dirty = false;
         self.rebuilds += 1;
+        // The old rows go first, so that the peak memory holds one set.
+        self.adj = Adjacency::default();
         self.adj = Adjacency::build(self.particles.len(), &self.pp, &self.pw);
         self.update_timestep();
         Ok(())
