@@ -402,6 +402,21 @@ impl World {
         Ok(self.servos.len() - 1)
     }
 
+    /// Remove servo `i` (the servos after it move down by one); its walls keep the velocity
+    /// it last gave them. A servo that only prepared the specimen (shear box genesis seats
+    /// its blocks by one) so leaves its walls free to be removed later.
+    pub fn remove_servo(&mut self, i: usize) -> Result<Servo> {
+        let count = self.servos.len();
+        if i >= count {
+            return Err(Error::Index {
+                what: "servo",
+                index: i,
+                count,
+            });
+        }
+        Ok(self.servos.remove(i))
+    }
+
     pub fn servo_mut(&mut self, i: usize) -> Result<&mut Servo> {
         let count = self.servos.len();
         self.servos.get_mut(i).ok_or(Error::Index {

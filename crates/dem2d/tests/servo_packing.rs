@@ -88,3 +88,38 @@ fn cns_target_follows_normal_displacement() {
     // The run really exercised the stiffness term: the wall moved and the target changed.
     assert!(w.servos[s].delta_n.abs() > 1e-6);
 }
+
+/// A servo that is removed leaves its wall free to be removed (a wall driven by a servo may
+/// not be), and removing a servo index that does not exist is an error, not a panic.
+#[test]
+fn removed_servo_frees_its_wall() {
+    let (x, y, r) = lattice(6, 6, 0.8e-3, 1.0e-3, 3);
+    let n = x.len();
+    let mut w = World::new(params(|p| p.local_damping = 0.7)).unwrap();
+    w.add_particles(&x, &y, &r, &vec![2650.0; n], &vec![0; n])
+        .unwrap();
+    w.define_law("rock", "linear", &lin(1e7, 5e6, 0.5)).unwrap();
+    w.set_default_law("rock").unwrap();
+    let [_, _, top, _] = add_box(&mut w, 0.012, 0.012, "rock");
+    let s = w
+        .add_servo(
+            vec![top],
+            [0.0, -1.0],
+            1e4,
+            None,
+            NormalMode::Cnl,
+            0.5,
+            0.05,
+        )
+        .unwrap();
+    w.cycle(200).unwrap();
+    assert!(w.remove_walls(&[top]).is_err());
+    assert!(w.remove_servo(s + 1).is_err());
+    let gone = w.remove_servo(s).unwrap();
+    assert_eq!(gone.walls, vec![top]);
+    assert!(w.servos.is_empty());
+    w.set_wall_velocity(top, [0.0, 0.0]).unwrap();
+    w.cycle(10).unwrap();
+    w.remove_walls(&[top]).unwrap();
+    assert_eq!(w.walls.len(), 3);
+}

@@ -212,6 +212,12 @@ impl PyWorld {
         Ok(())
     }
 
+    /// Remove a servo (the later ones' indices move down by one); its walls keep their last
+    /// velocity, so set it to zero to hold them.
+    fn remove_servo(&mut self, servo: usize) -> PyResult<()> {
+        self.inner.remove_servo(servo).map(|_| ()).map_err(to_py)
+    }
+
     /// Make the walls' current position the reference of delta_n (e.g. when shearing starts).
     fn reset_servo_reference(&mut self, servo: usize) -> PyResult<()> {
         self.inner

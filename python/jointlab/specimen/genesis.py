@@ -21,7 +21,7 @@ from jointlab.errors import JointlabError
 from jointlab.specimen import packing as pk
 from jointlab.specimen import stress as st
 from jointlab.specimen.config import MaterialConfig, PackingConfig
-from jointlab.specimen.divider import Divider
+from jointlab.specimen.divider import BLOCKS, Divider
 
 # Steps per block between two looks at the packing: the engine runs ~1e7 particle-steps/s,
 # so even at 1k discs a block is ~20 ms against < 1 ms of numpy.
@@ -38,6 +38,19 @@ JAMMED_STRAIN = 1e-5
 # Radius changes per stress-installation step stay below 0.2%: a loose packing then jams
 # gently instead of being squeezed (0.2% of radius is ~0.003 of porosity).
 MAX_SCALE_STEP = 0.002
+# Stress installations and floater eliminations alternate at most this many times. Each
+# elimination jams the packing (at 1 GPa and 0.1 MPa: to 4, 1.6, 0.4, 0.17 MPa after the first
+# four) and the next installation frees discs again, less each time; four alternations left
+# 3% floaters in shear box genesis. A packing that needs no more stops as early as before.
+ALTERNATIONS = 16
+# The rock laws of the blocks, in group order: "rock" for the lower block (and the whole of a
+# specimen of one material), "rock_upper" for an upper block of its own material.
+ROCK_LAWS = ("rock", "rock_upper")
+# Shear box genesis: a floater grows to at most this many times its block's largest radius.
+FLOATER_MAX_RANGE = 1.2
+# Seating after shear box genesis: the top wall's servo moves at most this many mean disc
+# diameters per second (as the shear test's consolidation).
+SEAT_VMAX_DIAMETERS = 50.0
 # New contacts of a grown floater overlap by this fraction of its radius, so they carry force.
 FLOATER_OVERLAP = 1e-4
 
@@ -81,6 +94,8 @@ class Specimen:
     material: MaterialConfig
     log: list[tuple[str, dict]] = field(default_factory=list)
     divider: Divider | None = None
+    # Shear box genesis with blocks of their own materials: (lower, upper).
+    block_materials: tuple[MaterialConfig, MaterialConfig] | None = None
 
     def summary(self) -> dict:
         """Plain numbers for summary.json and benchmarks."""
@@ -118,6 +133,10 @@ class _Steer:
         # one scale for both would jam one and leave the other loose), and its floaters grow
         # towards its own discs only.
         self.blocks, self.block_areas = blocks, block_areas
+        # Walls whose contacts do not count for floaters: the divider's (temporary).
+        self.temporary: list[int] = []
+        # Largest radius a floater may grow to (None: no limit), per disc.
+        self.r_cap: np.ndarray | None = None
         self.steps = 0
 
     def settle(self, tol: float, max_steps: int, min_steps: int = 2 * BLOCK) -> float:
@@ -137,7 +156,7 @@ class _Steer:
             return np.array([st.mean_stress(self.w, self.area)])
         return st.block_mean_stress(self.w, self.block_areas, self.blocks)
 
-    def slopes(self, emod: float) -> np.ndarray:
+    def slopes(self, emod) -> np.ndarray:
         if self.blocks is None:
             return np.array([st.contact_stiffness_sum(self.w, self.area, emod)])
         return st.block_stiffness_sum(self.w, self.block_areas, self.blocks, emod)
@@ -155,7 +174,7 @@ class _Steer:
         solid = np.bincount(self.blocks, np.pi * r * r, minlength=len(self.block_areas))
         return 1.0 - solid / self.block_areas
 
-    def install_stress(self, target: float, tol: float, emod: float, max_steps: int) -> None:
+    def install_stress(self, target: float, tol: float, emod, max_steps: int) -> None:
         """Scale every radius by one factor (one per block) until the mean stress (of each
         block) is within tol of target.
 
@@ -201,6 +220,7 @@ def build_specimen(
     divider: Divider | None = None,
     before_bonds: Hook | None = None,
     after_bonds: Hook | None = None,
+    block_materials: tuple[MaterialConfig, MaterialConfig] | None = None,
 ) -> Specimen:
     """Generate a bonded specimen (see docs/specimen.md for the steps and their sources).
 
@@ -211,6 +231,10 @@ def build_specimen(
     box genesis adds its joint there, so no bond crosses it), ``after_bonds`` once the bonds
     are in (the cut method cuts its joint there); after either the divider's removal or
     ``after_bonds`` the world settles again.
+
+    ``block_materials`` (with a divider): the lower and the upper block's own materials
+    (paper 002 Table 2). The lower block's rock is the law ``"rock"``, the upper block's
+    ``"rock_upper"`` (assigned to the pairs inside it); the platens stay ``material``'s.
 
     Raises :class:`JointlabError` when the porosity target cannot be reached at the requested
     locked-in stress (the message gives the porosity reached and what to change). The result
@@ -249,10 +273,25 @@ def build_specimen(
         pos, radii * pk.START_SCALE, cfg.density, groups, density_scaling=True, threads=threads
     )
     mu = cfg.genesis_friction
-    gw.define_law("genesis", "linear", emod=material.emod, kratio=material.kratio, fric=mu)
+    if block_materials is not None and divider is None:
+        raise JointlabError("block_materials: blocks of their own materials need a divider")
+    mats = (material,) if block_materials is None else tuple(block_materials)
+    # The genesis law of each block (the upper block's, if it has its own material, is
+    # assigned to its pairs after the walls' law, as the test world's rock below).
+    genesis_laws = ["genesis"] + [f"genesis_{b}" for b in BLOCKS[1 : len(mats)]]
+
+    def genesis_law(friction: float) -> None:
+        for name, m in zip(genesis_laws, mats, strict=True):
+            gw.define_law(name, "linear", emod=m.emod, kratio=m.kratio, fric=friction)
+
+    genesis_law(mu)
     wall_law = material.platen_params() | {"fric": 0.0}
     gw.define_law("genesis_wall", "linear", **wall_law)
     gw.set_default_law("genesis")
+    for k, name in enumerate(genesis_laws[1:], start=1):
+        gw.assign_law(k, k, name)
+    # The stress installation's contact stiffness: one modulus, or each block's.
+    emod = material.emod if block_materials is None else np.array([m.emod for m in mats])
     temporary = [] if divider is None else divider.segments()
     for p0, p1 in segments + temporary:
         gw.add_wall(p0, p1, "genesis_wall")
@@ -260,6 +299,10 @@ def build_specimen(
         g = _Steer(gw, area, cfg, report)
     else:
         g = _Steer(gw, area, cfg, report, groups, areas)
+        g.temporary = list(range(len(segments), len(segments) + len(temporary)))
+        # Floaters along the divider grow towards their own block (its contacts do not count),
+        # some round after round in its corners: no more than 20% past the block's range.
+        g.r_cap = FLOATER_MAX_RANGE * np.array([b.r_max for b in bl])[groups]
     tol = cfg.equilibrium_ratio
     # Waves cross the packing in ~sqrt(N) disc diameters; allow generously more.
     max_steps = max(20_000, int(200 * math.sqrt(n)))
@@ -285,17 +328,13 @@ def build_specimen(
     aim = target if target > 0 else JAMMED_STRAIN * material.emod
     tol_s = cfg.isotropic_stress_tolerance / 2
     while True:
-        for _ in range(4):
-            g.install_stress(aim, tol_s, material.emod, max_steps)
-            if _eliminate_floaters(g, cfg, max_steps) == 0:
-                break
-        g.install_stress(aim, tol_s, material.emod, max_steps)
+        _stress_and_floaters(g, aim, tol_s, emod, max_steps)
         n_now = g.porosity()
         report("friction", dict(friction=mu, porosity=n_now, steps=g.steps))
         if n_now <= cfg.porosity + cfg.porosity_tolerance / 2 or mu == 0:
             break
         mu = mu * FRICTION_FACTOR if mu * FRICTION_FACTOR >= MIN_FRICTION else 0.0
-        gw.define_law("genesis", "linear", emod=material.emod, kratio=material.kratio, fric=mu)
+        genesis_law(mu)
         g.settle(tol, max_steps)
 
     # 5. The test world: fresh contacts of the rock law (the material's friction) and platens.
@@ -303,7 +342,7 @@ def build_specimen(
     # force); the genesis shear forces (at most mu Fn, mu small by now) are not carried over,
     # so the world settles once more before the bonds go in.
     fw = World(gw.positions, gw.radii, cfg.density, groups, threads=threads)
-    fw.define_law("rock", "linear_pbond", **material.rock_params())
+    fw.define_law("rock", "linear_pbond", **mats[0].rock_params())
     fw.define_law("platen", "linear", **material.platen_params())
     fw.set_default_law("rock")
     wall_ids = [fw.add_wall(p0, p1, "platen") for p0, p1 in segments]
@@ -319,18 +358,24 @@ def build_specimen(
         # walls that stay are numbered as without it.
         fw.define_law("divider", "linear", **wall_law)
         temporary_ids = [fw.add_wall(p0, p1, "divider") for p0, p1 in temporary]
+        # The upper block's own rock, if any, after every law the lab tests number.
+        for k, m in enumerate(mats[1:], start=1):
+            fw.define_law(ROCK_LAWS[k], "linear_pbond", **m.rock_params())
+            fw.assign_law(k, k, ROCK_LAWS[k])
         f = _Steer(fw, area, cfg, report, groups, areas)
+        f.temporary = temporary_ids
     f.settle(tol, max_steps)
-    f.install_stress(aim, tol_s, material.emod, max_steps)
+    f.install_stress(aim, tol_s, emod, max_steps)
     r_now = fw.radii
     gap = cfg.bond_gap_ratio * float(r_now.min())
     # bonded=False leaves an unbonded granular specimen of the same packing (a control: it
     # must have no tensile strength).
-    bonds = fw.install_bonds("rock", gap) if bonded else 0
+    bonds = sum(fw.install_bonds(ROCK_LAWS[k], gap) for k in range(len(mats))) if bonded else 0
     if divider is not None:
         # The wall goes; the blocks come to rest on each other through the contacts across
-        # (smooth joints, if before_bonds added the joint).
+        # (smooth joints, if before_bonds added the joint), seated under the locked-in stress.
         fw.remove_walls(temporary_ids)
+        _seat(f, wall_ids[2], width, aim, tol_s, tol, max_steps)
     if after_bonds is not None:
         after_bonds(fw)
     if divider is not None or after_bonds is not None:
@@ -387,6 +432,7 @@ def build_specimen(
         material=material,
         log=log,
         divider=divider,
+        block_materials=block_materials,
     )
 
 
@@ -396,7 +442,7 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
     Returns the number of rounds that grew discs (0: nothing to do)."""
     w = g.w
     for rounds in range(30):
-        pp, pw = st.contact_counts(w)
+        pp, pw = st.contact_counts(w, g.temporary)
         have = pp + pw
         floaters = np.flatnonzero(have < cfg.floating_min_contacts)
         frac = floaters.size / len(w)
@@ -404,8 +450,46 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
         if frac <= cfg.floating_max_fraction:
             return rounds
         need = np.maximum(cfg.floating_min_contacts - pw[floaters], 1)
-        new = pk.floater_radii(w.positions, w.radii, floaters, need, FLOATER_OVERLAP, g.blocks)
+        new = pk.floater_radii(
+            w.positions, w.radii, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap
+        )
         w.set_radii(new)
         w.set_velocities(np.zeros((len(w), 2)))
         g.settle(cfg.equilibrium_ratio, max_steps)
     return rounds
+
+
+def _stress_and_floaters(g: _Steer, aim: float, tol: float, emod, max_steps: int) -> None:
+    """Install the locked-in stress and eliminate floaters, alternately (growing floaters adds
+    stress, lowering the stress frees discs), until a stress installation leaves no floaters to
+    eliminate (or ALTERNATIONS times), the stress last."""
+    for _ in range(ALTERNATIONS):
+        g.install_stress(aim, tol, emod, max_steps)
+        if _eliminate_floaters(g, g.cfg, max_steps) == 0:
+            break
+    g.install_stress(aim, tol, emod, max_steps)
+
+
+def _seat(
+    g: _Steer, top: int, width: float, aim: float, tol: float, ratio: float, max_steps: int
+) -> None:
+    """Bring the upper block down onto the lower one under the locked-in stress: a servo on
+    the top wall holds sigma_yy = aim until the world is in equilibrium, then goes, and the
+    wall stays where it is.
+
+    Two blocks made against one wall meet at a few points only once it goes, so the vertical
+    locked-in stress relaxes into the gap between their surfaces (sigma_yy fell to ~1 kPa of
+    0.1 MPa) and the discs that leaned on the top and bottom walls lose their contacts."""
+    w = g.w
+    d = 2.0 * float(np.mean(w.radii))
+    servo = w.add_servo([top], (0.0, -1.0), aim, area=width, vmax=SEAT_VMAX_DIAMETERS * d)
+    start = g.steps
+    while g.steps - start < 4 * max_steps:
+        q = g.settle(ratio, max_steps, min_steps=BLOCK)
+        measured = w.servo(servo)["measured_stress"]
+        if abs(measured - aim) <= tol * aim and q < ratio:
+            break
+    w.remove_servo(servo)
+    w.set_wall_velocity(top, (0.0, 0.0))
+    info = dict(stress_pa=measured, target_pa=aim, ratio=q, steps=g.steps)
+    g.report("seated", info | dict(top_displacement_m=float(w.wall_displacements[top, 1])))

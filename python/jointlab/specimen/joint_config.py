@@ -29,6 +29,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from jointlab.profiles import Profile
+from jointlab.specimen.config import MaterialConfig
 from jointlab.units import Angle, Length, StiffnessPerArea, Stress
 
 _STRICT = ConfigDict(extra="forbid", frozen=True)
@@ -186,19 +187,41 @@ class ProfileConfig(BaseModel):
         return read_profile(path, self.unit)
 
 
+# Material fields that belong to the whole specimen: the platens touch both blocks.
+SPECIMEN_ONLY = ("platen_emod", "platen_fric")
+
+
 class BlockSizes(BaseModel):
-    """Radius range of one block in shear box genesis (paper 002's non-unified generation)."""
+    """Radius range of one block in shear box genesis (paper 002's non-unified generation) and,
+    optionally, its own rock micro-parameters (paper 002 Table 2 gives each block its own):
+    ``material`` holds only the fields that differ from the specimen's ``[material]``; the rest
+    are the specimen's."""
 
     model_config = _STRICT
 
     r_min: Length = Field(gt=0)
     r_max: Length = Field(gt=0)
+    material: MaterialConfig | None = None
 
     @model_validator(mode="after")
     def _order(self) -> BlockSizes:
         if not self.r_min < self.r_max:
             raise ValueError(f"r_min ({self.r_min} m) must be smaller than r_max ({self.r_max} m)")
+        if self.material is not None:
+            for name in SPECIMEN_ONLY:
+                if name in self.material.model_fields_set:
+                    raise ValueError(
+                        f"material.{name}: the platens touch both blocks; set it in the "
+                        "specimen's [material], not in a block's"
+                    )
         return self
+
+    def block_material(self, base: MaterialConfig) -> MaterialConfig:
+        """The specimen's material with this block's fields in place of its own."""
+        if self.material is None:
+            return base
+        given = {k: getattr(self.material, k) for k in self.material.model_fields_set}
+        return base.model_copy(update=given)
 
 
 class JointConfig(BaseModel):
@@ -221,8 +244,16 @@ class JointConfig(BaseModel):
     upper: BlockSizes | None = None
     lower: BlockSizes | None = None
 
+    def block_materials(self, base: MaterialConfig) -> tuple[MaterialConfig, MaterialConfig] | None:
+        """Each block's material (lower, upper: the group order), or None when neither block
+        has a material of its own (one rock law for both, as before)."""
+        blocks = (self.lower, self.upper)
+        if all(b is None or b.material is None for b in blocks):
+            return None
+        return tuple(base if b is None else b.block_material(base) for b in blocks)
+
     @model_validator(mode="after")
-    def _sizes_need_shear_box(self) -> JointConfig:
+    def _sizes_need_shear_box(self) -> JointConfig:  # and block materials with them
         if self.method == "cut" and (self.upper is not None or self.lower is not None):
             raise ValueError(
                 "joint.upper / joint.lower radius ranges need method = 'shear_box' (a cut "

@@ -99,7 +99,9 @@ def build_jointed_specimen(
         divider = shear_box_divider(poly, packing, lower=joint.lower, upper=joint.upper)
         # The joint goes in before the test world's first contacts and bonds: every contact
         # across is a smooth joint from the start and install_bonds("rock") finds none across.
-        hooks = dict(divider=divider, before_bonds=add)
+        hooks = dict(
+            divider=divider, before_bonds=add, block_materials=joint.block_materials(material)
+        )
     else:
         # One packing, bonded, then cut: the bonds across go and their contacts become joints.
         divider = Divider(poly, (packing.r_min, packing.r_max), (packing.r_min, packing.r_max))

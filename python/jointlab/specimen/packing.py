@@ -247,13 +247,16 @@ def floater_radii(
     need: np.ndarray,
     overlap: float,
     blocks: np.ndarray | None = None,
+    r_cap: np.ndarray | None = None,
 ) -> np.ndarray:
     """New radii for the floaters: each grows until it reaches its k-th nearest neighbour's
     surface, k = its missing contacts + its current ones, plus ``overlap`` (a fraction of its
     radius) so the new contacts carry force. Growth is capped at 20% per call: a floater in a
     large void then needs several rounds, and no overlap ever exceeds the engine's guard.
     With ``blocks`` (shear box genesis) only neighbours of the same block count: one across
-    the divider can never be reached."""
+    the divider can never be reached. ``r_cap`` (per disc): no floater grows past it (a disc
+    in a corner of the divider would otherwise grow round after round, to 1.6 times its
+    block's largest radius)."""
     out = radii.copy()
     if floaters.size == 0:
         return out
@@ -263,6 +266,8 @@ def floater_radii(
     flat = (key[:, 0] + 1) * ny + key[:, 1] + 1
     order = np.argsort(flat, kind="stable")
     sorted_keys = flat[order]
+    is_floater = np.zeros(len(radii), dtype=bool)
+    is_floater[floaters] = True
     for i, k in zip(floaters, need, strict=True):
         cand = []
         for dx in (-1, 0, 1):
@@ -278,7 +283,21 @@ def floater_radii(
             continue
         gap = np.hypot(*(pos[j] - pos[i]).T) - radii[j] - radii[i]
         kk = min(int(k), gap.size) - 1
-        g = np.partition(gap, kk)[kk]
+        nearest = np.argsort(gap, kind="stable")
+        g = gap[nearest[kk]]
+        # A neighbour that grows in the same round closes the gap from its side too: each of
+        # the two closes half of it (floaters side by side, as along shear box genesis' divider,
+        # would otherwise overlap by twice the growth).
+        if is_floater[j[nearest[kk]]]:
+            g = 0.5 * g
         grow = max(g, 0.0) + overlap * radii[i]
-        out[i] = radii[i] + min(grow, 0.2 * radii[i])
+        # Every neighbour nearer than the k-th is overlapped by the growth too, and by its own
+        # growth if it is a floater: at most 0.2 of the smaller radius between any two.
+        cap = 0.2 * radii[i]
+        near = j[gap < grow]
+        if np.any(is_floater[near]):
+            cap *= 0.5
+        out[i] = radii[i] + min(grow, cap)
+        if r_cap is not None:
+            out[i] = max(radii[i], min(out[i], r_cap[i]))
     return out

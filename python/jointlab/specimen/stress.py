@@ -52,13 +52,16 @@ def unbalanced_ratio(world) -> float:
     return 0.0 if not np.any(v) else float("inf")
 
 
-def contact_counts(world) -> tuple[np.ndarray, np.ndarray]:
-    """Per disc: (particle contacts, wall contacts) that touch now."""
+def contact_counts(world, ignore_walls=()) -> tuple[np.ndarray, np.ndarray]:
+    """Per disc: (particle contacts, wall contacts) that touch now (or are bonded). Contacts
+    with the walls in ``ignore_walls`` are not counted: shear box genesis leaves out its
+    temporary divider, whose contacts go when it does."""
     n = len(world)
     c = world.contacts()
     cw = world.contacts(walls=True)
     pp = np.bincount(c["a"], minlength=n) + np.bincount(c["b"], minlength=n)
-    pw = np.bincount(cw["b"], minlength=n)
+    kept = ~np.isin(cw["a"], np.asarray(ignore_walls, dtype=np.int64))
+    pw = np.bincount(cw["b"][kept], minlength=n)
     return pp.astype(np.int64), pw.astype(np.int64)
 
 
@@ -106,9 +109,10 @@ def block_mean_stress(world, areas: np.ndarray, blocks: np.ndarray) -> np.ndarra
     return s / (2 * np.asarray(areas))
 
 
-def block_stiffness_sum(world, areas: np.ndarray, blocks: np.ndarray, emod: float) -> np.ndarray:
+def block_stiffness_sum(world, areas: np.ndarray, blocks: np.ndarray, emod) -> np.ndarray:
     """:func:`contact_stiffness_sum` of each block, radii scaled block by block (pairs across
-    two blocks are left out: they would respond to both blocks' scales)."""
+    two blocks are left out: they would respond to both blocks' scales). ``emod``: one
+    modulus, or one per block (blocks of their own materials)."""
     x = world.positions
     r = world.radii
     c = world.contacts()
@@ -116,5 +120,6 @@ def block_stiffness_sum(world, areas: np.ndarray, blocks: np.ndarray, emod: floa
     inside = blocks[a] == blocks[b]
     a, b = a[inside], b[inside]
     d = np.hypot(*(x[b] - x[a]).T)
-    kn = 2 * np.minimum(r[a], r[b]) * emod
+    e = np.broadcast_to(np.asarray(emod, dtype=float), (len(areas),))[blocks[a]]
+    kn = 2 * np.minimum(r[a], r[b]) * e
     return np.bincount(blocks[a], kn * d, minlength=len(areas)) / (2 * np.asarray(areas))
