@@ -13,12 +13,16 @@ from jointlab.lab.shear import run_shear
 from jointlab.results.vtk import read_pvd, read_vtp
 
 MU, SIGMA = 0.5, 1e6
+CIRCLES = 21
 
 
 @pytest.fixture(scope="module")
 def planar(tmp_path_factory):
     out = tmp_path_factory.mktemp("planar")
-    summary = run_shear(config(shearing={"snapshots_at": ["0.3 mm"]}), out, progress=False)
+    # 21 overlapping circles of 2.5 mm (the radius 3 circles get here) tile the joint from one
+    # radius past either end: see test_measurement_circles_see_the_joint_stress.
+    shearing = {"snapshots_at": ["0.3 mm"], "circles": CIRCLES, "circle_radius": "2.5 mm"}
+    summary = run_shear(config(shearing=shearing), out, progress=False)
     return out, summary, pd.read_csv(out / "history.csv")
 
 
@@ -65,17 +69,21 @@ def test_measurement_circles_see_the_joint_stress(planar):
     _, _, h = planar
     h = sliding(h)
     cols = [c for c in h.columns if c.startswith("circle") and c.endswith("_shear_stress_pa")]
-    assert len(cols) == 3
+    assert len(cols) == CIRCLES
     tau = float(np.mean([h[c].mean() for c in cols]))
     sig = float(np.mean([h[c.replace("shear", "normal")].mean() for c in cols]))
     # Frictionless lateral walls: every horizontal plane carries the whole normal load, so the
-    # circles read sigma_n; 5% as each circle holds only ~30 discs (measured 0.5% off on 3).
+    # circles, on average along the joint, read sigma_n. One circle holds ~30 discs and reads
+    # sigma_n within 19-26% (std over the joint, measured for seeds 3-6), so the mean of 3 is
+    # a draw (0.78-1.09 sigma_n over those seeds and two genesis versions); the 21 circles
+    # spaced 1.25 mm cover the joint from one radius past either end and read 0.970-1.040
+    # sigma_n on the same specimens (the x weighting at the ends is what is left): 5%.
     assert sig == pytest.approx(SIGMA, rel=0.05)
     # The shear force enters each block through its lateral wall, so on horizontal planes it
     # grows from 0 at the far platen to tau at the joint. Taken as linear over the half-height
     # h, the circle average (mean |z| over a disc is 4R / (3 pi)) is tau (1 - 4R / (3 pi h)).
     # The wall load is not exactly uniform: 15%.
-    r, h_half = 2.5e-3, 10e-3  # default radius: min(30 mm / (2 x 3 circles), 20 mm / 8)
+    r, h_half = 2.5e-3, 10e-3  # the circle radius; the half-height of the box
     assert tau == pytest.approx(MU * SIGMA * (1 - 4 * r / (3 * math.pi * h_half)), rel=0.15)
 
 
