@@ -38,8 +38,9 @@ def js():
 
 
 def test_porosity_within_the_packing_tolerance(js):
-    # Measured 0.1693 (0.1757 before the divider's contacts stopped counting for floaters:
-    # the discs along it now grow into its wall-loosened layer).
+    # Measured 0.1673 (0.1757 before the divider's contacts stopped counting for floaters:
+    # the discs along it now grow into its wall-loosened layer; 0.1693 while they grew
+    # towards their own block only).
     assert abs(js.specimen.porosity - 0.17) <= 0.005
 
 
@@ -54,13 +55,12 @@ def test_locked_in_stress_kept_after_release(js):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="not met yet: 3 of 698 discs (0.43%) float after release (0.1% asked); was 9.0%",
+    reason="not met yet: 1 of 698 discs (0.14%) floats after release (0.1% asked); was 9.0%",
 )
 def test_floaters_at_or_below_target(js):
     # Floaters counted as in genesis: touching or bonded contacts, walls included. Measured
-    # 3 floaters: one along the joint, two at the top and bottom walls (the blocks' bonded
-    # discs there lost their wall contact when the divider went and the seating did not
-    # bring it back).
+    # 1 floater (3 when a floater grew towards its own block only: one along the joint, two
+    # at the top and bottom walls that lost their wall contact when the divider went).
     pp, pw = st.contact_counts(js.world)
     frac = float(np.mean(pp + pw < 3))
     assert frac == js.specimen.floating_fraction

@@ -246,17 +246,19 @@ def floater_radii(
     floaters: np.ndarray,
     need: np.ndarray,
     overlap: float,
-    blocks: np.ndarray | None = None,
     r_cap: np.ndarray | None = None,
 ) -> np.ndarray:
     """New radii for the floaters: each grows until it reaches its k-th nearest neighbour's
     surface, k = its missing contacts + its current ones, plus ``overlap`` (a fraction of its
     radius) so the new contacts carry force. Growth is capped at 20% per call: a floater in a
     large void then needs several rounds, and no overlap ever exceeds the engine's guard.
-    With ``blocks`` (shear box genesis) only neighbours of the same block count: one across
-    the divider can never be reached. ``r_cap`` (per disc): no floater grows past it (a disc
-    in a corner of the divider would otherwise grow round after round, to 1.6 times its
-    block's largest radius)."""
+    In shear box genesis the other block's discs count too: the divider has no
+    thickness, so a disc across it is as near as it looks (discs pair through walls in the
+    engine) and becomes a contact once the divider goes; counting only its own block, a
+    floater on the divider grew through it into the other block's discs (up to 0.54 of the
+    smaller radius with 0.4 mm discs below 1.2 mm ones). ``r_cap`` (per disc): no floater
+    grows past it (a disc in a corner of the divider would otherwise grow round after round,
+    to 1.6 times its block's largest radius)."""
     out = radii.copy()
     if floaters.size == 0:
         return out
@@ -277,8 +279,6 @@ def floater_radii(
             cand.append(order[lo:hi])
         j = np.concatenate(cand)
         j = j[j != i]
-        if blocks is not None:
-            j = j[blocks[j] == blocks[i]]
         if j.size == 0:
             continue
         gap = np.hypot(*(pos[j] - pos[i]).T) - radii[j] - radii[i]
@@ -292,9 +292,10 @@ def floater_radii(
             g = 0.5 * g
         grow = max(g, 0.0) + overlap * radii[i]
         # Every neighbour nearer than the k-th is overlapped by the growth too, and by its own
-        # growth if it is a floater: at most 0.2 of the smaller radius between any two.
-        cap = 0.2 * radii[i]
+        # growth if it is a floater: at most 0.2 of the smaller radius between any two (blocks
+        # of their own sizes put discs of 2.5 times the radius side by side).
         near = j[gap < grow]
+        cap = 0.2 * min(radii[i], float(radii[near].min()) if near.size else radii[i])
         if np.any(is_floater[near]):
             cap *= 0.5
         out[i] = radii[i] + min(grow, cap)
