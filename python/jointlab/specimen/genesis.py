@@ -450,7 +450,9 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
         if frac <= cfg.floating_max_fraction:
             return rounds
         need = np.maximum(cfg.floating_min_contacts - pw[floaters], 1)
-        new = pk.floater_radii(w.positions, w.radii, floaters, need, FLOATER_OVERLAP, g.r_cap)
+        new = pk.floater_radii(
+            w.positions, w.radii, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap
+        )
         w.set_radii(new)
         w.set_velocities(np.zeros((len(w), 2)))
         g.settle(cfg.equilibrium_ratio, max_steps)

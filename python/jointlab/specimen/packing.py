@@ -246,13 +246,14 @@ def floater_radii(
     floaters: np.ndarray,
     need: np.ndarray,
     overlap: float,
+    blocks: np.ndarray | None = None,
     r_cap: np.ndarray | None = None,
 ) -> np.ndarray:
     """New radii for the floaters: each grows until it reaches its k-th nearest neighbour's
     surface, k = its missing contacts + its current ones, plus ``overlap`` (a fraction of its
     radius) so the new contacts carry force. Growth is capped at 20% per call: a floater in a
     large void then needs several rounds, and no overlap ever exceeds the engine's guard.
-    In shear box genesis the other block's discs count too: the divider has no
+    With ``blocks`` (shear box genesis) the other block's discs count too: the divider has no
     thickness, so a disc across it is as near as it looks (discs pair through walls in the
     engine) and becomes a contact once the divider goes; counting only its own block, a
     floater on the divider grew through it into the other block's discs (up to 0.54 of the
@@ -292,10 +293,13 @@ def floater_radii(
             g = 0.5 * g
         grow = max(g, 0.0) + overlap * radii[i]
         # Every neighbour nearer than the k-th is overlapped by the growth too, and by its own
-        # growth if it is a floater: at most 0.2 of the smaller radius between any two (blocks
-        # of their own sizes put discs of 2.5 times the radius side by side).
+        # growth if it is a floater: at most 0.2 of its radius, and with ``blocks`` of the
+        # smaller radius between any two (blocks of their own sizes put discs of 2.5 times
+        # the radius side by side; one packing keeps the cap it was made with).
         near = j[gap < grow]
-        cap = 0.2 * min(radii[i], float(radii[near].min()) if near.size else radii[i])
+        cap = 0.2 * radii[i]
+        if blocks is not None and near.size:
+            cap = min(cap, 0.2 * float(radii[near].min()))
         if np.any(is_floater[near]):
             cap *= 0.5
         out[i] = radii[i] + min(grow, cap)
