@@ -209,25 +209,16 @@ def test_porosity_of_the_specimen_and_its_blocks(js):
 
 def test_no_disc_reaches_past_the_profile(js, built):
     # The blocks were pressed against the profile as a wall: a disc reaches past it only by
-    # (a) its overlap with that wall in genesis, ~sigma0 / E r = 1e-4 r, and (b) the closure
-    # of its smooth joints across, once the wall has gone and the top wall's servo has seated
-    # the upper block under the locked-in stress: a pair across closes along the joint normal
-    # by Fn / (sj_kn A), A = 2 min(r_a, r_b) (docs/models/smooth_joint.md), and the reaches of
-    # its two discs add up to that. Bound: the largest such closure (+5% for a profile's slope:
-    # a pair on a tooth flank is not closed along the vertical) plus (a). Measured: 49 um
-    # (sawtooth) and 36 um (planar): the few contacts across (11-14) carry sigma0 over the
-    # whole joint. Floaters along the divider that grew towards their own block also pressed
-    # into it: on the sawtooth the reach exceeds the largest closure (46.0 um) by 3.3 um, so
-    # (a) is allowed 0.01 r_max (9 um). A cut packing has discs straddling the profile (up to
-    # a whole radius, below).
+    # (a) its overlap with that wall in genesis, ~sigma0 / E r = 1e-4 r, and (b) what the
+    # contact it has across closes once the wall goes, which is at most the two blocks' free
+    # elastic spring-back toward each other, sigma0 H / E_block (nothing else pushes them
+    # together). Bound: E_block >= E_c / 4 (a 2D bonded packing's modulus is of the order of
+    # its contacts', P&C 2004), so 0.1 MPa x 18 mm / 0.25 GPa = 7.2 um, 0.024-0.029 of the
+    # smallest radii. Measured: 1.3 um (sawtooth, 0.005 r), 4.0 um (planar, 0.013 r). A cut
+    # packing has discs straddling the profile (up to a whole radius, below).
     x, r = js.world.positions, js.world.radii
     pen = penetration(x, r, js.polyline)
-    c = js.world.contacts()
-    across = c["law"] == JOINT_LAW
-    a, b = c["a"][across], c["b"][across]
-    kn = 11.6e9 * 2 * np.minimum(r[a], r[b])
-    closure = np.max(c["normal_force"][across] / kn)
-    assert np.max(pen * r) < 1.05 * closure + 0.01 * r.max()
+    assert np.max(pen * r) < SIGMA0 * H / (MAT.emod / 4) + 1e-4 * r.max()
     cut = built["cut"]
     pen_cut = penetration(cut.world.positions, cut.world.radii, cut.polyline)
     assert pen_cut.max() > 0.5
@@ -240,22 +231,14 @@ def test_the_blocks_meet_at_a_few_points_with_a_gap_between(built):
     # Two packings made against a plane meet only where a disc of one happens to face a disc
     # of the other; elsewhere their surfaces, arcs of their discs, leave a gap of the order
     # of a disc radius. The cut specimen's blocks were one packing: contacts across about
-    # every disc diameter. Measured, after the genesis seats the upper block under the
-    # locked-in 0.1 MPa: 11 contacts (458 per m) and a 0.21 mm mean gap against 39 (1625 per
-    # m) and 0.14 mm (before the seating: 1 contact and 0.24 mm). The lab's normal load closes
-    # the shear box's gap further (seating, above: ~1300-1400 contacts per m at 1 MPa).
+    # every disc diameter. Measured: 1 contact (42 per m) and a 0.24 mm mean gap against 41
+    # (1708 per m) and 0.14 mm. The lab's normal load closes the shear box's gap (seating,
+    # above: ~1300-1400 contacts per m at 1 MPa).
     sb, cut = built["planar"].summary(), built["cut"].summary()
-    assert sb["joint_contacts_per_m"] < 0.5 * cut["joint_contacts_per_m"]
+    assert sb["joint_contacts_per_m"] < 0.25 * cut["joint_contacts_per_m"]
     assert 0.2 * 0.0003 < sb["joint_gap_mean_m"] < 2 * 0.0005
-    # Neither method lets the two blocks' discs overlap by more than a contact's closure: the
-    # cut's rock contacts by ~1e-4 r, the seated shear box's smooth joints by Fn / (sj_kn A)
-    # (measured -35 um, the largest closure across; see test_no_disc_reaches_past_the_profile).
-    c = built["planar"].world.contacts()
-    r = built["planar"].world.radii
-    across = c["law"] == JOINT_LAW
-    kn = 11.6e9 * 2 * np.minimum(r[c["a"][across]], r[c["b"][across]])
-    closure = float(np.max(c["normal_force"][across] / kn))
-    assert sb["joint_gap_min_m"] > -1.05 * closure and cut["joint_gap_min_m"] > -1e-5
+    # Neither method lets the two blocks' discs overlap by more than a contact's overlap.
+    assert sb["joint_gap_min_m"] > -1e-5 and cut["joint_gap_min_m"] > -1e-5
 
 
 def test_same_seed_same_specimen_whatever_the_threads(built):

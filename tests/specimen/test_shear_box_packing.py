@@ -5,6 +5,11 @@ seated on the lower one under the locked-in stress.
 The planar 15 deg joint of tests/specimen/test_shear_box.py (24 x 18 mm, 0.3-0.5 mm discs in
 both blocks, 698 discs, E = 1 GPa, 0.1 MPa locked in) with the packing's default porosity
 tolerance (0.005) around 0.17 (one packing of these discs in this box jams at 0.166).
+
+Every specimen here opts in to the genesis changes these numbers measure (docs/specimen.md,
+"Floaters and seating"): 16 stress/floater alternations, floaters that ignore the divider's
+contacts and count both blocks, and the seating after release. With the defaults the same
+specimen has 9.0% floaters after release (tests/specimen/test_shear_box.py).
 """
 
 import numpy as np
@@ -25,10 +30,13 @@ PACKING = PackingConfig(
     isotropic_stress=SIGMA0,
     seed=2,
     porosity=0.17,
+    floater_rounds=16,
 )
 JOINT = JointConfig(
     profile=dict(kind="planar", angle=15),
     law=dict(sj_kn="11.6 GPa/m", sj_ks="4.5 GPa/m", sj_fric=0.7),
+    floaters_across_divider=True,
+    seat_after_release=True,
 )
 
 
@@ -119,3 +127,18 @@ def test_unknown_or_platen_keys_in_a_block_material():
         JointConfig(law=law, lower=dict(r_min=3e-4, r_max=5e-4, material=dict(platen_fric=0.1)))
     with pytest.raises(ValidationError, match=r"upper\.material\.pb_ten"):
         JointConfig(law=law, upper=dict(r_min=3e-4, r_max=5e-4, material=dict(pb_ten=-1)))
+
+
+def test_opt_in_fields_default_off_and_checked():
+    from pydantic import ValidationError
+
+    # The defaults are the genesis the specimens were always made with (docs/specimen.md).
+    default = JointConfig(law=JOINT.law)
+    assert not default.floaters_across_divider and not default.seat_after_release
+    assert PackingConfig(width=0.01, height=0.01, r_min=3e-4, r_max=5e-4).floater_rounds == 4
+    with pytest.raises(ValidationError, match=r"joint\.seat_after_release needs method"):
+        JointConfig(law=JOINT.law, method="cut", seat_after_release=True)
+    with pytest.raises(ValidationError, match=r"floaters_across_divider needs method"):
+        JointConfig(law=JOINT.law, method="cut", floaters_across_divider=True)
+    with pytest.raises(ValidationError, match="floater_rounds"):
+        PackingConfig(width=0.01, height=0.01, r_min=3e-4, r_max=5e-4, floater_rounds=0)

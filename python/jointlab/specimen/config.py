@@ -69,6 +69,11 @@ class PackingConfig(BaseModel):
     seed: int = 0
     floating_min_contacts: int = Field(default=3, ge=1, le=6)
     floating_max_fraction: float = Field(default=0.001, ge=0.0, lt=1.0)
+    # Stress installations and floater eliminations alternate at most this many times (each
+    # elimination adds stress, the next installation frees discs again). 4 is what the
+    # specimens were always made with; more can leave fewer floaters (docs/specimen.md) but
+    # changes the specimen, so it is opt-in.
+    floater_rounds: int = Field(default=4, ge=1, le=64)
     # Locked-in isotropic stress (Pa, compression positive); 0 skips installation.
     isotropic_stress: Stress = Field(default=0.0, ge=0.0)
     isotropic_stress_tolerance: float = Field(default=0.02, gt=0.0, lt=0.5)

@@ -38,11 +38,6 @@ JAMMED_STRAIN = 1e-5
 # Radius changes per stress-installation step stay below 0.2%: a loose packing then jams
 # gently instead of being squeezed (0.2% of radius is ~0.003 of porosity).
 MAX_SCALE_STEP = 0.002
-# Stress installations and floater eliminations alternate at most this many times. Each
-# elimination jams the packing (at 1 GPa and 0.1 MPa: to 4, 1.6, 0.4, 0.17 MPa after the first
-# four) and the next installation frees discs again, less each time; four alternations left
-# 3% floaters in shear box genesis. A packing that needs no more stops as early as before.
-ALTERNATIONS = 16
 # The rock laws of the blocks, in group order: "rock" for the lower block (and the whole of a
 # specimen of one material), "rock_upper" for an upper block of its own material.
 ROCK_LAWS = ("rock", "rock_upper")
@@ -137,6 +132,8 @@ class _Steer:
         self.temporary: list[int] = []
         # Largest radius a floater may grow to (None: no limit), per disc.
         self.r_cap: np.ndarray | None = None
+        # Floaters grow towards both blocks' discs (pk.floater_radii's ``across``).
+        self.across = False
         self.steps = 0
 
     def settle(self, tol: float, max_steps: int, min_steps: int = 2 * BLOCK) -> float:
@@ -221,6 +218,8 @@ def build_specimen(
     before_bonds: Hook | None = None,
     after_bonds: Hook | None = None,
     block_materials: tuple[MaterialConfig, MaterialConfig] | None = None,
+    floaters_across: bool = False,
+    seat: bool = False,
 ) -> Specimen:
     """Generate a bonded specimen (see docs/specimen.md for the steps and their sources).
 
@@ -235,6 +234,13 @@ def build_specimen(
     ``block_materials`` (with a divider): the lower and the upper block's own materials
     (paper 002 Table 2). The lower block's rock is the law ``"rock"``, the upper block's
     ``"rock_upper"`` (assigned to the pairs inside it); the platens stay ``material``'s.
+
+    Opt-in shear box genesis changes (``[joint] floaters_across_divider`` and
+    ``seat_after_release``, docs/specimen.md; off, the specimen is the one made before them):
+    ``floaters_across`` (with a divider): the divider's contacts do not count for floaters, a
+    growing floater counts the other block's discs and grows to at most FLOATER_MAX_RANGE times
+    its block's r_max; ``seat``: the top wall's servo seats the upper block under the locked-in
+    stress once the divider has gone.
 
     Raises :class:`JointlabError` when the porosity target cannot be reached at the requested
     locked-in stress (the message gives the porosity reached and what to change). The result
@@ -299,10 +305,13 @@ def build_specimen(
         g = _Steer(gw, area, cfg, report)
     else:
         g = _Steer(gw, area, cfg, report, groups, areas)
-        g.temporary = list(range(len(segments), len(segments) + len(temporary)))
-        # Floaters along the divider grow towards their own block (its contacts do not count),
-        # some round after round in its corners: no more than 20% past the block's range.
-        g.r_cap = FLOATER_MAX_RANGE * np.array([b.r_max for b in bl])[groups]
+        if floaters_across:
+            g.across = True
+            g.temporary = list(range(len(segments), len(segments) + len(temporary)))
+            # Floaters along the divider grow towards their own block (its contacts do not
+            # count), some round after round in its corners: no more than 20% past the block's
+            # range.
+            g.r_cap = FLOATER_MAX_RANGE * np.array([b.r_max for b in bl])[groups]
     tol = cfg.equilibrium_ratio
     # Waves cross the packing in ~sqrt(N) disc diameters; allow generously more.
     max_steps = max(20_000, int(200 * math.sqrt(n)))
@@ -363,7 +372,6 @@ def build_specimen(
             fw.define_law(ROCK_LAWS[k], "linear_pbond", **m.rock_params())
             fw.assign_law(k, k, ROCK_LAWS[k])
         f = _Steer(fw, area, cfg, report, groups, areas)
-        f.temporary = temporary_ids
     f.settle(tol, max_steps)
     f.install_stress(aim, tol_s, emod, max_steps)
     r_now = fw.radii
@@ -375,7 +383,8 @@ def build_specimen(
         # The wall goes; the blocks come to rest on each other through the contacts across
         # (smooth joints, if before_bonds added the joint), seated under the locked-in stress.
         fw.remove_walls(temporary_ids)
-        _seat(f, wall_ids[2], width, aim, tol_s, tol, max_steps)
+        if seat:
+            _seat(f, wall_ids[2], width, aim, tol_s, tol, max_steps)
     if after_bonds is not None:
         after_bonds(fw)
     if divider is not None or after_bonds is not None:
@@ -451,7 +460,7 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
             return rounds
         need = np.maximum(cfg.floating_min_contacts - pw[floaters], 1)
         new = pk.floater_radii(
-            w.positions, w.radii, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap
+            w.positions, w.radii, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap, g.across
         )
         w.set_radii(new)
         w.set_velocities(np.zeros((len(w), 2)))
@@ -462,8 +471,11 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
 def _stress_and_floaters(g: _Steer, aim: float, tol: float, emod, max_steps: int) -> None:
     """Install the locked-in stress and eliminate floaters, alternately (growing floaters adds
     stress, lowering the stress frees discs), until a stress installation leaves no floaters to
-    eliminate (or ALTERNATIONS times), the stress last."""
-    for _ in range(ALTERNATIONS):
+    eliminate (or ``floater_rounds`` times), the stress last. Each elimination jams the packing
+    (at 1 GPa and 0.1 MPa: to 4, 1.6, 0.4, 0.17 MPa after the first four) and the next
+    installation frees discs again, less each time; main's four alternations left 3% floaters
+    in shear box genesis, 16 (opt-in) fewer. A packing that needs no more stops as early."""
+    for _ in range(g.cfg.floater_rounds):
         g.install_stress(aim, tol, emod, max_steps)
         if _eliminate_floaters(g, g.cfg, max_steps) == 0:
             break

@@ -243,6 +243,12 @@ class JointConfig(BaseModel):
     side_checking: bool = True
     upper: BlockSizes | None = None
     lower: BlockSizes | None = None
+    # Opt-in shear box genesis changes (docs/specimen.md, "Floaters and seating"): off, the
+    # specimen is bit for bit the one made before them. On, they cut the floaters left after
+    # release (9% -> 0.14% planar) but change the joint's contacts across, which two checks of
+    # tests/lab/test_shear_joint.py calibrated on the default specimens do not pass.
+    floaters_across_divider: bool = False
+    seat_after_release: bool = False
 
     def block_materials(self, base: MaterialConfig) -> tuple[MaterialConfig, MaterialConfig] | None:
         """Each block's material (lower, upper: the group order), or None when neither block
@@ -259,6 +265,9 @@ class JointConfig(BaseModel):
                 "joint.upper / joint.lower radius ranges need method = 'shear_box' (a cut "
                 "specimen is one packing)"
             )
+        for name in ("floaters_across_divider", "seat_after_release"):
+            if self.method == "cut" and getattr(self, name):
+                raise ValueError(f"joint.{name} needs method = 'shear_box' (a cut has no divider)")
         if self.method == "cut" and self.law.sj_closure == "geometric":
             raise ValueError(CUT_GEOMETRIC)
         return self

@@ -100,7 +100,11 @@ def build_jointed_specimen(
         # The joint goes in before the test world's first contacts and bonds: every contact
         # across is a smooth joint from the start and install_bonds("rock") finds none across.
         hooks = dict(
-            divider=divider, before_bonds=add, block_materials=joint.block_materials(material)
+            divider=divider,
+            before_bonds=add,
+            block_materials=joint.block_materials(material),
+            floaters_across=joint.floaters_across_divider,
+            seat=joint.seat_after_release,
         )
     else:
         # One packing, bonded, then cut: the bonds across go and their contacts become joints.

@@ -248,13 +248,17 @@ def floater_radii(
     overlap: float,
     blocks: np.ndarray | None = None,
     r_cap: np.ndarray | None = None,
+    across: bool = False,
 ) -> np.ndarray:
     """New radii for the floaters: each grows until it reaches its k-th nearest neighbour's
     surface, k = its missing contacts + its current ones, plus ``overlap`` (a fraction of its
     radius) so the new contacts carry force. Growth is capped at 20% per call: a floater in a
     large void then needs several rounds, and no overlap ever exceeds the engine's guard.
-    With ``blocks`` (shear box genesis) the other block's discs count too: the divider has no
-    thickness, so a disc across it is as near as it looks (discs pair through walls in the
+    With ``blocks`` (shear box genesis) only neighbours of the same block count, unless
+    ``across`` (``[joint] floaters_across_divider``, opt-in): then the other block's discs count
+    too, neighbouring floaters each close half the gap between them, and no growth overlaps a
+    neighbour by more than 0.2 of the smaller radius (halved between two floaters). The divider
+    has no thickness, so a disc across it is as near as it looks (discs pair through walls in the
     engine) and becomes a contact once the divider goes; counting only its own block, a
     floater on the divider grew through it into the other block's discs (up to 0.54 of the
     smaller radius with 0.4 mm discs below 1.2 mm ones). ``r_cap`` (per disc): no floater
@@ -280,10 +284,20 @@ def floater_radii(
             cand.append(order[lo:hi])
         j = np.concatenate(cand)
         j = j[j != i]
+        if blocks is not None and not across:
+            j = j[blocks[j] == blocks[i]]
         if j.size == 0:
             continue
         gap = np.hypot(*(pos[j] - pos[i]).T) - radii[j] - radii[i]
         kk = min(int(k), gap.size) - 1
+        if not across:
+            # Main's growth (the default): to the k-th neighbour, at most 20% of the radius.
+            g = np.partition(gap, kk)[kk]
+            grow = max(g, 0.0) + overlap * radii[i]
+            out[i] = radii[i] + min(grow, 0.2 * radii[i])
+            if r_cap is not None:
+                out[i] = max(radii[i], min(out[i], r_cap[i]))
+            continue
         nearest = np.argsort(gap, kind="stable")
         g = gap[nearest[kk]]
         # A neighbour that grows in the same round closes the gap from its side too: each of
@@ -293,12 +307,11 @@ def floater_radii(
             g = 0.5 * g
         grow = max(g, 0.0) + overlap * radii[i]
         # Every neighbour nearer than the k-th is overlapped by the growth too, and by its own
-        # growth if it is a floater: at most 0.2 of its radius, and with ``blocks`` of the
-        # smaller radius between any two (blocks of their own sizes put discs of 2.5 times
-        # the radius side by side; one packing keeps the cap it was made with).
+        # growth if it is a floater: at most 0.2 of the smaller radius between any two (blocks
+        # of their own sizes put discs of 2.5 times the radius side by side).
         near = j[gap < grow]
         cap = 0.2 * radii[i]
-        if blocks is not None and near.size:
+        if near.size:
             cap = min(cap, 0.2 * float(radii[near].min()))
         if np.any(is_floater[near]):
             cap *= 0.5
