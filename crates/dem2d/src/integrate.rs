@@ -201,17 +201,17 @@ pub fn integrate(
         y_ref,
         ..
     } = p;
-    let (m, inv_m, inv_i, ax, ay, am, fixity, x_ref, y_ref) = (
-        &m[..],
-        &inv_m[..],
-        &inv_i[..],
-        &ax[..],
-        &ay[..],
-        &am[..],
-        &fixity[..],
-        &x_ref[..],
-        &y_ref[..],
-    );
+    let fixed = Fixed {
+        m,
+        inv_m,
+        inv_i,
+        ax,
+        ay,
+        am,
+        fixity,
+        x_ref,
+        y_ref,
+    };
     let mut chunks = Vec::new();
     let mut start = 0;
     let parts = [
@@ -255,17 +255,6 @@ pub fn integrate(
     let gather = adj.gather(pp, pw);
     let body = sp.applied || sp.gravity != [0.0, 0.0];
     let results = map_items(chunks, parallel, |c: Chunk| {
-        let fixed = Fixed {
-            m,
-            inv_m,
-            inv_i,
-            ax,
-            ay,
-            am,
-            fixity,
-            x_ref,
-            y_ref,
-        };
         // Compiled twice: the common case (no gravity, no applied loads) skips their terms.
         if body {
             chunk::<true>(c, &fixed, &gather, sp)
