@@ -26,8 +26,7 @@ def run(tmp_path, name, **sizes):
         joint={
             "method": "shear_box",
             # The incremental closure, explicitly: the check and its measured numbers were
-            # made in it (the shear test's default for shear box genesis is now the geometric
-            # one), and its contact trend is that mode's closing (contact_fluctuation).
+            # made in it, and its contact trend is that mode's closing (contact_fluctuation).
             "law": {
                 "sj_kn": "20 GPa/m",
                 "sj_ks": "8 GPa/m",

@@ -42,29 +42,3 @@ def test_geometric_closure_needs_shear_box_genesis():
     # The lower-level cut refuses it before touching the specimen.
     with pytest.raises(JointError, match="needs method = 'shear_box'"):
         cut_joint(None, [[0.0, 0.0], [1.0, 0.0]], SmoothJointConfig(**law))
-
-
-def test_a_shear_test_closes_a_shear_box_joint_geometrically_by_default():
-    # docs/shear.md, "Closure mode": in a shear test the incremental mode sinks and interlocks
-    # a shear box joint, so there the default is geometric; a cut joint (which refuses it), an
-    # explicit choice and every other use of the law keep what they had.
-    from jointlab.lab.shear_config import ShearConfig
-
-    base = {
-        "specimen": {"width": "30 mm", "height": "20 mm", "r_min": "0.4 mm", "r_max": "0.6 mm"},
-        "normal": {"stress": "1 MPa"},
-        "shearing": {"displacement": "1 mm"},
-    }
-
-    def closure(joint):
-        return ShearConfig.model_validate({**base, "joint": joint}).joint.law.sj_closure
-
-    assert closure({"law": LAW}) == "geometric"  # method defaults to shear_box
-    assert closure({"method": "shear_box", "law": LAW}) == "geometric"
-    assert closure({"method": "cut", "law": LAW}) == "incremental"
-    assert closure({"law": {**LAW, "sj_closure": "incremental"}}) == "incremental"
-    assert closure(JointConfig(law=LAW)) == "geometric"
-    assert closure(JointConfig(law={**LAW, "sj_closure": "incremental"})) == "incremental"
-    assert closure({"law": SmoothJointConfig(**LAW)}) == "geometric"
-    # Outside the shear test the joint's own default is unchanged.
-    assert JointConfig(law=LAW).law.sj_closure == "incremental"

@@ -13,7 +13,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from jointlab.specimen.config import MaterialConfig, PackingConfig
-from jointlab.specimen.joint_config import JointConfig, SmoothJointConfig
+from jointlab.specimen.joint_config import JointConfig
 from jointlab.units import Angle, Length, StiffnessPerArea, Stress, Velocity
 
 _STRICT = ConfigDict(extra="forbid")
@@ -110,18 +110,6 @@ class ShearConfig(BaseModel):
     shearing: ShearingConfig
     theory: TheoryConfig = Field(default_factory=TheoryConfig)
 
-    @model_validator(mode="before")
-    @classmethod
-    def _shear_box_closes_geometrically(cls, data):
-        """A shear-box (genesis) joint left without ``joint.law.sj_closure`` closes in the
-        geometric mode in a shear test: in the incremental mode every contact that forms as the
-        blocks slide starts unloaded, so the joint sinks and interlocks (docs/shear.md, "Closure
-        mode", has the comparison). Elsewhere (a cut joint, the closure test, the Python API's
-        ``SmoothJointConfig``) the default stays the incremental one."""
-        if isinstance(data, dict) and "joint" in data:
-            return {**data, "joint": _with_shear_box_closure(data["joint"])}
-        return data
-
     @model_validator(mode="after")
     def _checks(self) -> ShearConfig:
         if self.specimen.shape != "rectangle":
@@ -166,26 +154,3 @@ class ShearConfig(BaseModel):
             return float(self.shearing.circle_radius)
         n = max(self.shearing.circles, 1)
         return min(0.5 * self.specimen.width / n, 0.125 * self.specimen.height)
-
-
-def _with_shear_box_closure(joint):
-    """``joint`` (a dict or a JointConfig) with ``sj_closure = "geometric"`` filled in when its
-    method is shear box genesis and its law does not set the closure mode."""
-
-    def unset(law) -> bool:
-        if isinstance(law, SmoothJointConfig):
-            return "sj_closure" not in law.model_fields_set
-        return isinstance(law, dict) and "sj_closure" not in law
-
-    def filled(law):
-        if isinstance(law, SmoothJointConfig):
-            return law.model_copy(update={"sj_closure": "geometric"})
-        return {**law, "sj_closure": "geometric"}
-
-    if isinstance(joint, JointConfig):
-        if joint.method == "shear_box" and unset(joint.law):
-            return joint.model_copy(update={"law": filled(joint.law)})
-    elif isinstance(joint, dict):
-        if joint.get("method", "shear_box") == "shear_box" and unset(joint.get("law")):
-            return {**joint, "law": filled(joint["law"])}
-    return joint
