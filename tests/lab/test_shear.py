@@ -157,3 +157,22 @@ def test_summary_reports_the_inertial_number(planar):
     v = s["shear_velocity_m_per_s"]
     assert s["inertial_number"] == pytest.approx(v * math.sqrt(2650.0 / SIGMA) / 10, rel=1e-12)
     assert s["inertial_number"] == pytest.approx(5e-5, rel=1e-12)
+
+
+def test_normalised_sections_keep_the_friction(tmp_path):
+    # sj_sections = "joint_length": after consolidation the sections of the loaded contacts are
+    # scaled to add up to the joint's length, and the joint consolidates again. Sections set the
+    # joint's stiffness, not its strength: the planar joint still slides at mu sigma_n (5%, as
+    # above) under the same servo (2%).
+    law = {"sj_kn": "20 GPa/m", "sj_ks": "8 GPa/m", "sj_fric": MU, "sj_sections": "joint_length"}
+    cfg = config(joint={"method": "cut", "law": law})
+    s = run_shear(cfg, tmp_path, progress=False)
+    h = pd.read_csv(tmp_path / "history.csv")
+    # PFC's sections of a cut random packing over-cover the joint (1.23 times its length at
+    # seating in the closure example; consolidated at 1 MPa more pairs carry): the factor is
+    # below 1. Measured 0.682; the default ("disc") keeps 1.
+    assert 0.5 < s["joint_section_scale"] < 1.0
+    # Measured peak +2.4%, residual +0.2%.
+    assert s["peak_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=0.05)
+    assert s["residual_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=0.05)
+    assert np.abs(h.normal_stress_pa - SIGMA).max() / SIGMA <= 0.02
