@@ -153,7 +153,7 @@ class _Steer:
             return np.array([st.mean_stress(self.w, self.area)])
         return st.block_mean_stress(self.w, self.block_areas, self.blocks)
 
-    def slopes(self, emod) -> np.ndarray:
+    def slopes(self, emod: float | np.ndarray) -> np.ndarray:
         if self.blocks is None:
             return np.array([st.contact_stiffness_sum(self.w, self.area, emod)])
         return st.block_stiffness_sum(self.w, self.block_areas, self.blocks, emod)
@@ -171,7 +171,9 @@ class _Steer:
         solid = np.bincount(self.blocks, np.pi * r * r, minlength=len(self.block_areas))
         return 1.0 - solid / self.block_areas
 
-    def install_stress(self, target: float, tol: float, emod, max_steps: int) -> None:
+    def install_stress(
+        self, target: float, tol: float, emod: float | np.ndarray, max_steps: int
+    ) -> None:
         """Scale every radius by one factor (one per block) until the mean stress (of each
         block) is within tol of target.
 
@@ -468,7 +470,9 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
     return rounds
 
 
-def _stress_and_floaters(g: _Steer, aim: float, tol: float, emod, max_steps: int) -> None:
+def _stress_and_floaters(
+    g: _Steer, aim: float, tol: float, emod: float | np.ndarray, max_steps: int
+) -> None:
     """Install the locked-in stress and eliminate floaters, alternately (growing floaters adds
     stress, lowering the stress frees discs), until a stress installation leaves no floaters to
     eliminate (or ``floater_rounds`` times), the stress last. Each elimination jams the packing
