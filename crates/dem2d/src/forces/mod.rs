@@ -9,6 +9,8 @@ use crate::par::map_chunks2;
 use crate::particles::Particles;
 use crate::walls::Wall;
 
+mod linear_batch;
+
 /// Reductions of one force pass, summed in chunk order.
 #[derive(Clone, Debug, Default)]
 pub struct ForceStats {
@@ -80,6 +82,9 @@ pub fn particle_pairs(
         let first = law.first().copied().unwrap_or(0);
         let uniform = law.iter().all(|&l| l == first);
         match laws.get(first as usize).filter(|_| uniform) {
+            Some(Law::Linear(l)) if l.dp_nratio == 0.0 && l.dp_sratio == 0.0 => {
+                chunk.linear_lanes(l, st, out, &mut s)
+            }
             Some(Law::Linear(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
                 ContactState::Linear(x) => Some(x),
                 _ => None,
