@@ -2,6 +2,8 @@
 //! bodies' current kinematics and written into the contact's own output slot; the integrator
 //! then gathers them per particle in a fixed order. No contact writes to a particle.
 
+use crate::contact::law::linear_lanes::LaneParams;
+use crate::contact::law::parallel_bond_lanes::BondParams;
 use crate::contact::store::ContactOut;
 use crate::contact::store::{ContactList, Half};
 use crate::contact::{with_law, ContactLaw, ContactState, FailureInfo, Geometry, Law};
@@ -9,7 +11,7 @@ use crate::par::map_chunks2;
 use crate::particles::Particles;
 use crate::walls::Wall;
 
-mod linear_batch;
+mod batch;
 
 /// Reductions of one force pass, summed in chunk order.
 #[derive(Clone, Debug, Default)]
@@ -80,10 +82,36 @@ pub fn particle_pairs(
         // A chunk of one law (the usual case) is looked up once, not per contact; the state's
         // variant is still checked per contact, which costs a predictable branch.
         let first = law.first().copied().unwrap_or(0);
+
         let uniform = law.iter().all(|&l| l == first);
         match laws.get(first as usize).filter(|_| uniform) {
             Some(Law::Linear(l)) if l.dp_nratio == 0.0 && l.dp_sratio == 0.0 => {
-                chunk.linear_lanes(l, st, out, &mut s)
+                let p = LaneParams {
+                    fric: l.fric,
+                    dt,
+                    guard,
+                };
+                let b = batch::LinearLanes { law: l, p };
+                chunk.lanes(&b, st, out, &mut s)
+            }
+            Some(Law::ParallelBond(l))
+                if l.linear.dp_nratio == 0.0 && l.linear.dp_sratio == 0.0 =>
+            {
+                let b = batch::BondLanes {
+                    law: l,
+                    p: LaneParams {
+                        fric: l.linear.fric,
+                        dt,
+                        guard,
+                    },
+                    b: BondParams {
+                        ten: l.pb_ten,
+                        coh: l.pb_coh,
+                        mcf: l.pb_mcf,
+                        tan_fa: l.pb_fa.to_radians().tan(),
+                    },
+                };
+                chunk.lanes(&b, st, out, &mut s)
             }
             Some(Law::Linear(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
                 ContactState::Linear(x) => Some(x),

@@ -31,9 +31,9 @@ pub struct LaneParams {
     pub guard: f64,
 }
 
-/// Inputs of one batch: the two bodies' kinematics and the contact state (a then b).
+/// The two bodies' kinematics of each lane (a then b).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct LaneIn {
+pub struct PairKin {
     pub xa: L,
     pub ya: L,
     pub vxa: L,
@@ -46,21 +46,57 @@ pub struct LaneIn {
     pub vyb: L,
     pub wb: L,
     pub rb: L,
+}
+
+/// Inputs of one batch: kinematics and the linear contact state.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LaneIn {
+    pub kin: PairKin,
     pub kn: L,
     pub ks: L,
     pub fs: L,
 }
 
-/// Results of one batch. For a lane with `fast[i] == false` nothing here is meaningful.
+/// The halves of each lane's contact output: force and moment on body a, then on body b.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct LaneOut {
-    /// The halves of the contact output: force and moment on body a, then on body b.
+pub struct Halves {
     pub afx: L,
     pub afy: L,
     pub ma: L,
     pub bfx: L,
     pub bfy: L,
     pub mb: L,
+}
+
+impl Halves {
+    /// Lane `k`'s halves for the force `f` on b and the couple `couple` on b, with the lever
+    /// arms of `g` (the pair kernel's output expressions).
+    #[inline(always)]
+    pub fn set(&mut self, k: usize, g: &Geo, f: [f64; 2], couple: f64) {
+        self.afx[k] = -f[0];
+        self.afy[k] = -f[1];
+        self.ma[k] = -(g.ca[0] * f[1] - g.ca[1] * f[0]) - couple;
+        self.bfx[k] = f[0];
+        self.bfy[k] = f[1];
+        self.mb[k] = (g.cb[0] * f[1] - g.cb[1] * f[0]) + couple;
+    }
+
+    /// Lane `k` carries nothing: +0.0 in every half, as an open contact's output.
+    #[inline(always)]
+    pub fn clear(&mut self, k: usize) {
+        self.afx[k] = 0.0;
+        self.afy[k] = 0.0;
+        self.ma[k] = 0.0;
+        self.bfx[k] = 0.0;
+        self.bfy[k] = 0.0;
+        self.mb[k] = 0.0;
+    }
+}
+
+/// Results of one batch. For a lane with `fast[k] == false` nothing here is meaningful.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LaneOut {
+    pub out: Halves,
     /// The state after the step: stored shear force and elastic normal force.
     pub fs: L,
     pub fn_: L,
@@ -70,63 +106,120 @@ pub struct LaneOut {
     pub fast: L,
 }
 
-/// One lane per contact. The comments name the scalar expressions each line mirrors. Inlined
-/// into the force pass's batch loop, which is compiled once per vector instruction set.
+/// One contact's geometry, as the pair kernel computes it (forces.rs).
+#[derive(Clone, Copy, Debug)]
+pub struct Geo {
+    pub d2: f64,
+    pub sum: f64,
+    pub d: f64,
+    /// Unit normal from a to b (meaningless where `d` is not above 1e-12 `sum`).
+    pub n: [f64; 2],
+    pub overlap: f64,
+    /// Lever arms from each centre to the contact point.
+    pub ca: [f64; 2],
+    pub cb: [f64; 2],
+    /// Relative velocity of b's contact point and relative angular velocity.
+    pub dv: [f64; 2],
+    pub dw: f64,
+    pub r_small: f64,
+}
+
+impl Geo {
+    /// Whether the fast path covers this geometry: centres apart (the scalar path picks a
+    /// fixed normal otherwise) and an overlap within the blow-up guard (false for NaN).
+    #[inline(always)]
+    pub fn regular(&self, guard: f64) -> bool {
+        self.d > 1e-12 * self.sum && self.overlap <= guard * self.r_small
+    }
+}
+
+/// Lane `k`'s geometry.
+#[inline(always)]
+pub fn geometry(i: &PairKin, k: usize) -> Geo {
+    let (ra, rb) = (i.ra[k], i.rb[k]);
+    let dx = i.xb[k] - i.xa[k];
+    let dy = i.yb[k] - i.ya[k];
+    let d2 = dx * dx + dy * dy;
+    let sum = ra + rb;
+    let d = d2.sqrt();
+    let n = [dx / d, dy / d];
+    let overlap = sum - d;
+    let la = ra - 0.5 * overlap;
+    let lb = rb - 0.5 * overlap;
+    let ca = [la * n[0], la * n[1]];
+    let cb = [-lb * n[0], -lb * n[1]];
+    let (wa, wb) = (i.wa[k], i.wb[k]);
+    Geo {
+        d2,
+        sum,
+        d,
+        n,
+        overlap,
+        ca,
+        cb,
+        dv: [
+            (i.vxb[k] - wb * cb[1]) - (i.vxa[k] - wa * ca[1]),
+            (i.vyb[k] + wb * cb[0]) - (i.vya[k] + wa * ca[0]),
+        ],
+        dw: wb - wa,
+        r_small: ra.min(rb),
+    }
+}
+
+/// What `LinearLaw::force` gives a touching contact (overlap > 0) without dashpots: the
+/// force on b, the new shear force, the elastic normal force and the friction work.
+#[inline(always)]
+pub fn linear_part(
+    p: &LaneParams,
+    g: &Geo,
+    kn: f64,
+    ks: f64,
+    fs: f64,
+) -> ([f64; 2], f64, f64, f64) {
+    // Tangent t = (-n_y, n_x).
+    let (n, t) = (g.n, [-g.n[1], g.n[0]]);
+    let vt = g.dv[0] * t[0] + g.dv[1] * t[1];
+    let fn_el = kn * g.overlap;
+    let fs_trial = fs - ks * vt * p.dt;
+    let limit = p.fric * fn_el;
+    let slip = fs_trial.abs() > limit;
+    let fs_new = if slip {
+        limit.copysign(fs_trial)
+    } else {
+        fs_trial
+    };
+    let friction = if slip && ks > 0.0 {
+        limit * (fs_trial.abs() - limit) / ks
+    } else {
+        0.0
+    };
+    let f = [fn_el * n[0] + fs_new * t[0], fn_el * n[1] + fs_new * t[1]];
+    (f, fs_new, fn_el, friction)
+}
+
+/// One lane per linear contact. Inlined into the force pass's batch loop, which is compiled
+/// once per vector instruction set.
 #[inline(always)]
 pub fn compute(p: &LaneParams, i: &LaneIn, o: &mut LaneOut) {
     for k in 0..LANES {
-        let (ra, rb) = (i.ra[k], i.rb[k]);
-        let dx = i.xb[k] - i.xa[k];
-        let dy = i.yb[k] - i.ya[k];
-        let d2 = dx * dx + dy * dy;
-        let sum = ra + rb;
-        // Pair kernel: `d2 >= sum * sum` opens the contact (the linear law is never persistent).
-        let open = d2 >= sum * sum;
-        let d = d2.sqrt();
-        let nx = dx / d;
-        let ny = dy / d;
-        let overlap = sum - d;
-        let la = ra - 0.5 * overlap;
-        let lb = rb - 0.5 * overlap;
-        let (cax, cay) = (la * nx, la * ny);
-        let (cbx, cby) = (-lb * nx, -lb * ny);
-        let (wa, wb) = (i.wa[k], i.wb[k]);
-        let dvx = (i.vxb[k] - wb * cby) - (i.vxa[k] - wa * cay);
-        let dvy = (i.vyb[k] + wb * cbx) - (i.vya[k] + wa * cax);
-        // LinearLaw::force, tangent t = (-n_y, n_x).
-        let (tx, ty) = (-ny, nx);
-        let vt = dvx * tx + dvy * ty;
-        let (kn, ks) = (i.kn[k], i.ks[k]);
-        let fn_el = kn * overlap;
-        let fs_trial = i.fs[k] - ks * vt * p.dt;
-        let limit = p.fric * fn_el;
-        let slip = fs_trial.abs() > limit;
-        let fs_new = if slip {
-            limit.copysign(fs_trial)
-        } else {
-            fs_trial
-        };
-        let friction = if slip && ks > 0.0 {
-            limit * (fs_trial.abs() - limit) / ks
+        let g = geometry(&i.kin, k);
+        // Pair kernel: `d2 >= sum * sum` opens the contact (the linear law is never
+        // persistent). A pair that touches by its squared distance but not by its rounded
+        // distance takes the law's own open branch: left to the scalar path.
+        let open = g.d2 >= g.sum * g.sum;
+        let (f, fs_new, fn_el, friction) = linear_part(p, &g, i.kn[k], i.ks[k], i.fs[k]);
+        o.fast[k] = if open || g.regular(p.guard) && g.overlap > 0.0 {
+            1.0
         } else {
             0.0
         };
-        let fx = fn_el * nx + fs_new * tx;
-        let fy = fn_el * ny + fs_new * ty;
-        // Pair kernel: moments from the lever arms; the linear law has no couple (+0.0, which
-        // the scalar path adds and which turns a -0.0 moment on b into +0.0).
-        let ma = -(cax * fy - cay * fx) - 0.0;
-        let mb = (cbx * fy - cby * fx) + 0.0;
-        let r_small = ra.min(rb);
-        let touching = d > 1e-12 * sum && overlap > 0.0 && overlap <= p.guard * r_small;
-        o.fast[k] = if open || touching { 1.0 } else { 0.0 };
-        // An open contact carries nothing (+0.0 in every half) and forgets its shear force.
-        o.afx[k] = if open { 0.0 } else { -fx };
-        o.afy[k] = if open { 0.0 } else { -fy };
-        o.ma[k] = if open { 0.0 } else { ma };
-        o.bfx[k] = if open { 0.0 } else { fx };
-        o.bfy[k] = if open { 0.0 } else { fy };
-        o.mb[k] = if open { 0.0 } else { mb };
+        // The linear law has no couple: +0.0, which the scalar path adds, and which turns a
+        // -0.0 moment on b into +0.0.
+        o.out.set(k, &g, f, 0.0);
+        // An open contact carries nothing and forgets its shear force.
+        if open {
+            o.out.clear(k);
+        }
         o.fs[k] = if open { 0.0 } else { fs_new };
         o.fn_[k] = if open { 0.0 } else { fn_el };
         o.friction[k] = if open { 0.0 } else { friction };
