@@ -521,12 +521,7 @@ mod tests {
         let b = BondLanes {
             law: &law,
             p: params(law.linear.fric),
-            b: BondParams {
-                ten: law.pb_ten,
-                coh: law.pb_coh,
-                mcf: law.pb_mcf,
-                tan_fa: law.pb_fa.to_radians().tan(),
-            },
+            b: BondParams::of(&law),
         };
         let (mut tension, mut shear) = (0, 0);
         for seed in 0..20 {

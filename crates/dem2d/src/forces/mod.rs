@@ -82,8 +82,8 @@ pub fn particle_pairs(
         // A chunk of one law (the usual case) is looked up once, not per contact; the state's
         // variant is still checked per contact, which costs a predictable branch.
         let first = law.first().copied().unwrap_or(0);
-
         let uniform = law.iter().all(|&l| l == first);
+        // Rock without dashpots (every specimen's) goes through the laws' batch forms.
         match laws.get(first as usize).filter(|_| uniform) {
             Some(Law::Linear(l)) if l.dp_nratio == 0.0 && l.dp_sratio == 0.0 => {
                 let p = LaneParams {
@@ -104,12 +104,7 @@ pub fn particle_pairs(
                         dt,
                         guard,
                     },
-                    b: BondParams {
-                        ten: l.pb_ten,
-                        coh: l.pb_coh,
-                        mcf: l.pb_mcf,
-                        tan_fa: l.pb_fa.to_radians().tan(),
-                    },
+                    b: BondParams::of(l),
                 };
                 chunk.lanes(&b, st, out, &mut s)
             }

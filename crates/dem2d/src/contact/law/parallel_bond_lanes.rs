@@ -7,6 +7,7 @@
 //! and the bond's box is dropped), besides the linear batch's irregular geometries.
 
 use super::linear_lanes::{geometry, linear_part, Halves, LaneParams, PairKin, LANES};
+use super::parallel_bond::ParallelBondLaw;
 
 type L = [f64; LANES];
 
@@ -18,6 +19,18 @@ pub struct BondParams {
     pub coh: f64,
     pub mcf: f64,
     pub tan_fa: f64,
+}
+
+impl BondParams {
+    pub fn of(law: &ParallelBondLaw) -> Self {
+        BondParams {
+            ten: law.pb_ten,
+            coh: law.pb_coh,
+            mcf: law.pb_mcf,
+            // The value ParallelBondLaw::failure computes, once per chunk instead of per bond.
+            tan_fa: law.pb_fa.to_radians().tan(),
+        }
+    }
 }
 
 /// Inputs of one batch: kinematics, the linear part's state, and the bond (all zero in a lane
