@@ -76,34 +76,37 @@ impl Rows<'_> {
             // The gather stays scalar, one particle at a time (vector gathers of the outputs
             // were slower on this CPU), straight into the force arrays.
             for l in 0..LANES {
-                let [f0, f1, mo] = gather.sum(self.start + k0 + l, [0.0; 3]);
-                (self.fx[k0 + l], self.fy[k0 + l], self.moment[k0 + l]) = (f0, f1, mo);
+                let [f0, f1, mo] = gather.sum(self.c.start + k0 + l, [0.0; 3]);
+                (self.c.fx[k0 + l], self.c.fy[k0 + l], self.c.moment[k0 + l]) = (f0, f1, mo);
             }
             let (f0, f1, mo) = (
-                *lanes(self.fx, k0),
-                *lanes(self.fy, k0),
-                *lanes(self.moment, k0),
+                *lanes(self.c.fx, k0),
+                *lanes(self.c.fy, k0),
+                *lanes(self.c.moment, k0),
             );
-            let fixity: [u8; LANES] = self.fixity[r.clone()].try_into().expect("LANES long");
+            let fixity: [u8; LANES] = self.a.fixity[r.clone()].try_into().expect("LANES long");
             let copy = |v: &[f64]| -> [f64; LANES] { v[r.clone()].try_into().expect("LANES long") };
             // The batch is copied into local arrays, which the compiler knows alias nothing, so
             // that it vectorizes the lanes (with the chunk's slices themselves it did not).
             let b = Batch {
                 f: [f0, f1, mo],
-                v: [copy(self.vx), copy(self.vy), copy(self.w)],
-                x: [copy(self.x), copy(self.y), copy(self.theta)],
-                inv_m: copy(self.inv_m),
-                inv_i: copy(self.inv_i),
-                x_ref: [copy(self.x_ref), copy(self.y_ref)],
+                v: [copy(self.c.vx), copy(self.c.vy), copy(self.c.w)],
+                x: [copy(self.c.x), copy(self.c.y), copy(self.c.theta)],
+                inv_m: copy(self.a.inv_m),
+                inv_i: copy(self.a.inv_i),
+                x_ref: [copy(self.a.x_ref), copy(self.a.y_ref)],
                 fixity,
             };
             let o = b.step(sp.dt, sp.local_damping);
-            (*lanes(self.vx, k0), *lanes(self.vy, k0), *lanes(self.w, k0)) =
-                (o.v[0], o.v[1], o.v[2]);
             (
-                *lanes(self.x, k0),
-                *lanes(self.y, k0),
-                *lanes(self.theta, k0),
+                *lanes(self.c.vx, k0),
+                *lanes(self.c.vy, k0),
+                *lanes(self.c.w, k0),
+            ) = (o.v[0], o.v[1], o.v[2]);
+            (
+                *lanes(self.c.x, k0),
+                *lanes(self.c.y, k0),
+                *lanes(self.c.theta, k0),
             ) = (o.x[0], o.x[1], o.x[2]);
             let (damping, constraint, d2, fin) = (o.damping, o.constraint, o.d2, o.finite);
             // The chunk's sums, in particle order, as the scalar loop makes them.
@@ -220,7 +223,7 @@ impl Batch {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Chunk, Fixed};
+    use super::super::parts;
     use super::*;
     use crate::contact::store::{Adjacency, ContactList, Half};
     use crate::contact::{ContactState, LinearState};
@@ -340,50 +343,7 @@ mod tests {
             let gather = adj.gather(pp.out.as_flattened(), pw.out.as_flattened());
             let run = |batched: bool| {
                 let mut p = p0.clone();
-                let Particles {
-                    x,
-                    y,
-                    vx,
-                    vy,
-                    w,
-                    theta,
-                    m,
-                    inv_m,
-                    inv_i,
-                    fx,
-                    fy,
-                    moment,
-                    ax,
-                    ay,
-                    am,
-                    fixity,
-                    x_ref,
-                    y_ref,
-                    ..
-                } = &mut p;
-                let a = Fixed {
-                    m,
-                    inv_m,
-                    inv_i,
-                    ax,
-                    ay,
-                    am,
-                    fixity,
-                    x_ref,
-                    y_ref,
-                };
-                let c = Chunk {
-                    start: 0,
-                    x,
-                    y,
-                    vx,
-                    vy,
-                    w,
-                    theta,
-                    fx,
-                    fy,
-                    moment,
-                };
+                let (c, a) = parts(&mut p);
                 let mut rows = Rows::new(c, &a);
                 let mut s = IntegrateStats::default();
                 let finite = if batched {

@@ -77,48 +77,20 @@ struct Fixed<'a> {
     y_ref: &'a [f64],
 }
 
-/// One chunk's arrays, each cut to the chunk's `n` particles, so that indexing by k needs no
-/// bounds checks (the compiler can see k < n for every array): about a sixth of the loop's
-/// instructions (callgrind) were bounds checks before.
+/// One chunk's arrays: its own mutable ones and the read-only ones cut to its range, all of
+/// the chunk's length `n`, so that indexing by k < n needs no bounds checks (about a sixth of
+/// the loop's instructions, by callgrind, were bounds checks before).
 struct Rows<'a> {
-    start: usize,
     n: usize,
-    x: &'a mut [f64],
-    y: &'a mut [f64],
-    vx: &'a mut [f64],
-    vy: &'a mut [f64],
-    w: &'a mut [f64],
-    theta: &'a mut [f64],
-    fx: &'a mut [f64],
-    fy: &'a mut [f64],
-    moment: &'a mut [f64],
-    m: &'a [f64],
-    inv_m: &'a [f64],
-    inv_i: &'a [f64],
-    ax: &'a [f64],
-    ay: &'a [f64],
-    am: &'a [f64],
-    fixity: &'a [u8],
-    x_ref: &'a [f64],
-    y_ref: &'a [f64],
+    c: Chunk<'a>,
+    a: Fixed<'a>,
 }
 
 impl<'a> Rows<'a> {
     fn new(c: Chunk<'a>, a: &Fixed<'a>) -> Self {
         let n = c.x.len();
         let r = c.start..c.start + n;
-        Rows {
-            start: c.start,
-            n,
-            x: &mut c.x[..n],
-            y: &mut c.y[..n],
-            vx: &mut c.vx[..n],
-            vy: &mut c.vy[..n],
-            w: &mut c.w[..n],
-            theta: &mut c.theta[..n],
-            fx: &mut c.fx[..n],
-            fy: &mut c.fy[..n],
-            moment: &mut c.moment[..n],
+        let a = Fixed {
             m: &a.m[r.clone()],
             inv_m: &a.inv_m[r.clone()],
             inv_i: &a.inv_i[r.clone()],
@@ -128,7 +100,8 @@ impl<'a> Rows<'a> {
             fixity: &a.fixity[r.clone()],
             x_ref: &a.x_ref[r.clone()],
             y_ref: &a.y_ref[r],
-        }
+        };
+        Rows { n, c, a }
     }
 
     /// Gather and integrate particles `from..n` one at a time, adding to `s`; false if a
@@ -147,16 +120,20 @@ impl<'a> Rows<'a> {
         let gravity = gx != 0.0 || gy != 0.0;
         let n = self.n;
         let (x, y, vx, vy) = (
-            &mut self.x[..n],
-            &mut self.y[..n],
-            &mut self.vx[..n],
-            &mut self.vy[..n],
+            &mut self.c.x[..n],
+            &mut self.c.y[..n],
+            &mut self.c.vx[..n],
+            &mut self.c.vy[..n],
         );
-        let (w, theta) = (&mut self.w[..n], &mut self.theta[..n]);
-        let (fx, fy, moment) = (&mut self.fx[..n], &mut self.fy[..n], &mut self.moment[..n]);
-        let (m, inv_m, inv_i) = (&self.m[..n], &self.inv_m[..n], &self.inv_i[..n]);
-        let (ax, ay, am) = (&self.ax[..n], &self.ay[..n], &self.am[..n]);
-        let (fixity, x_ref, y_ref) = (&self.fixity[..n], &self.x_ref[..n], &self.y_ref[..n]);
+        let (w, theta) = (&mut self.c.w[..n], &mut self.c.theta[..n]);
+        let (fx, fy, moment) = (
+            &mut self.c.fx[..n],
+            &mut self.c.fy[..n],
+            &mut self.c.moment[..n],
+        );
+        let (m, inv_m, inv_i) = (&self.a.m[..n], &self.a.inv_m[..n], &self.a.inv_i[..n]);
+        let (ax, ay, am) = (&self.a.ax[..n], &self.a.ay[..n], &self.a.am[..n]);
+        let (fixity, x_ref, y_ref) = (&self.a.fixity[..n], &self.a.x_ref[..n], &self.a.y_ref[..n]);
         let mut finite = true;
         for k in from..n {
             let mut base = [0.0; 3];
@@ -170,7 +147,7 @@ impl<'a> Rows<'a> {
                 }
             }
             // Gather in the fixed adjacency order: particle pairs, then walls.
-            let [f0, f1, mo] = gather.sum(self.start + k, base);
+            let [f0, f1, mo] = gather.sum(self.c.start + k, base);
             fx[k] = f0;
             fy[k] = f1;
             moment[k] = mo;
@@ -233,10 +210,10 @@ impl<'a> Rows<'a> {
     fn finish(&self, finite: bool, mut s: IntegrateStats) -> IntegrateStats {
         if !finite {
             // Rare: find the first offender for the message.
-            let (vx, vy, w) = (&self.vx, &self.vy, &self.w);
+            let (vx, vy, w) = (&self.c.vx, &self.c.vy, &self.c.w);
             s.nonfinite = (0..self.n)
                 .find(|&k| !(vx[k].is_finite() && vy[k].is_finite() && w[k].is_finite()))
-                .map(|k| self.start + k);
+                .map(|k| self.c.start + k);
         }
         s
     }
@@ -255,14 +232,9 @@ fn chunk<const BODY: bool>(c: Chunk, a: &Fixed, gather: &Gather, sp: StepParams)
     rows.finish(finite, s)
 }
 
-pub fn integrate(
-    p: &mut Particles,
-    adj: &Adjacency,
-    pp: &[Half],
-    pw: &[Half],
-    sp: StepParams,
-    parallel: bool,
-) -> IntegrateStats {
+/// The particle arrays as the integration uses them: the mutable ones as one chunk from 0, and
+/// the read-only ones.
+fn parts(p: &mut Particles) -> (Chunk<'_>, Fixed<'_>) {
     let Particles {
         x,
         y,
@@ -284,7 +256,19 @@ pub fn integrate(
         y_ref,
         ..
     } = p;
-    let fixed = Fixed {
+    let c = Chunk {
+        start: 0,
+        x,
+        y,
+        vx,
+        vy,
+        w,
+        theta,
+        fx,
+        fy,
+        moment,
+    };
+    let a = Fixed {
         m,
         inv_m,
         inv_i,
@@ -295,6 +279,30 @@ pub fn integrate(
         x_ref,
         y_ref,
     };
+    (c, a)
+}
+
+pub fn integrate(
+    p: &mut Particles,
+    adj: &Adjacency,
+    pp: &[Half],
+    pw: &[Half],
+    sp: StepParams,
+    parallel: bool,
+) -> IntegrateStats {
+    let (whole, fixed) = parts(p);
+    let Chunk {
+        x,
+        y,
+        vx,
+        vy,
+        w,
+        theta,
+        fx,
+        fy,
+        moment,
+        ..
+    } = whole;
     let mut chunks = Vec::new();
     let mut start = 0;
     let parts = [
