@@ -137,15 +137,15 @@ class _Steer:
         self.steps = 0
 
     def settle(self, tol: float, max_steps: int, min_steps: int = 2 * BLOCK) -> float:
-        """Cycle in blocks until the equilibrium ratio is below ``tol`` (or max_steps)."""
-        done = 0
-        while True:
-            self.w.cycle(BLOCK)
-            done += BLOCK
-            q = st.unbalanced_ratio(self.w)
-            if (q < tol and done >= min_steps) or done >= max_steps:
-                self.steps += done
-                return q
+        """Cycle in blocks until the equilibrium ratio is below ``tol`` (or max_steps).
+
+        The engine looks at the ratio every BLOCK steps itself (``World.cycle_until``, the
+        same ratio as :func:`stress.unbalanced_ratio`), so a settle is one call however long
+        it takes; max_steps is rounded up to whole blocks, as the looks fall on them."""
+        limit = -(-max(max_steps, 1) // BLOCK) * BLOCK
+        done, q = self.w.cycle_until(limit, tol, check=BLOCK, min_steps=min_steps)
+        self.steps += done
+        return q
 
     def stresses(self) -> np.ndarray:
         """Mean stress of the container, or of each block."""
