@@ -61,3 +61,17 @@ def test_setters_and_bad_input():
         w.cycle_until(100, 0.0)
     with pytest.raises(EngineError):
         w.cycle_until(100, 1e-3, check=0)
+
+
+def test_set_positions_moves_discs_and_names_bad_input():
+    w = squeezed()
+    x = w.positions.copy()
+    x[0] += (1e-5, -2e-5)
+    w.set_positions(x)
+    np.testing.assert_array_equal(w.positions, x)
+    w.cycle(1)  # the candidate lists follow the move
+    with pytest.raises(EngineError, match="positions"):
+        w.set_positions(x[:-1])
+    x[2, 1] = np.nan
+    with pytest.raises(EngineError, match="positions"):
+        w.set_positions(x)

@@ -234,6 +234,29 @@ impl World {
         Ok(())
     }
 
+    /// Move every disc to the given centres (m). Contacts keep their state; the candidate
+    /// lists are rebuilt before the next step. Genesis uses it to seat a floater in the hole
+    /// of its neighbours (a few discs move by a fraction of their radius, at rest).
+    pub fn set_positions(&mut self, x: &[f64], y: &[f64]) -> Result<()> {
+        let n = self.particles.len();
+        for (field, v) in [("positions x", x), ("positions y", y)] {
+            if v.len() != n {
+                return Err(Error::Length {
+                    field: field.into(),
+                    got: v.len(),
+                    expected: n,
+                });
+            }
+        }
+        if let Some(i) = (0..n).find(|&i| !(x[i].is_finite() && y[i].is_finite())) {
+            return Err(Error::invalid(format!("positions[{i}]"), "must be finite"));
+        }
+        self.particles.x.copy_from_slice(x);
+        self.particles.y.copy_from_slice(y);
+        self.dirty = true;
+        Ok(())
+    }
+
     /// Define (or redefine with new parameters) a named contact law; returns its index.
     pub fn define_law(&mut self, name: &str, kind: &str, params: &[(String, f64)]) -> Result<u16> {
         let law = Law::from_params(kind, params)?;

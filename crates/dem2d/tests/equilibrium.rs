@@ -67,3 +67,35 @@ fn damping_and_density_scaling_setters() {
     w.cycle(10).unwrap();
     assert!(w.dt < 1e-3);
 }
+
+/// Moving discs (genesis seats floaters in their holes): contacts follow the new centres at the
+/// next step, a wrong length or a non-finite centre is an error and leaves the world as it was.
+#[test]
+fn set_positions_moves_discs_and_rejects_bad_input() {
+    let mut w = packing_world(4, 4, 7, params(|p| p.density_scaling = true), 0.0);
+    w.cycle(1).unwrap();
+    let (x0, y0) = (w.particles.x.clone(), w.particles.y.clone());
+    let r0 = w.particles.r[0];
+    // Disc 0 onto disc 1's centre line, overlapping it by 10% of the smaller radius.
+    let (dx, dy) = (x0[1] - x0[0], y0[1] - y0[0]);
+    let d = dx.hypot(dy);
+    let gap = d - r0 - w.particles.r[1];
+    let shift = gap + 0.1 * r0.min(w.particles.r[1]);
+    let mut x = x0.clone();
+    let mut y = y0.clone();
+    x[0] += dx / d * shift;
+    y[0] += dy / d * shift;
+    w.set_positions(&x, &y).unwrap();
+    assert_eq!((w.particles.x[0], w.particles.y[0]), (x[0], y[0]));
+    w.cycle(1).unwrap();
+    let c = w.particle_contacts();
+    let pair = |k: usize| (c.a[k].min(c.b[k]), c.a[k].max(c.b[k]));
+    assert!((0..c.a.len()).any(|k| pair(k) == (0, 1) && c.normal[k] > 0.0));
+    let short = vec![0.0; x.len() - 1];
+    assert!(w.set_positions(&short, &y).is_err());
+    let mut bad = x.clone();
+    bad[3] = f64::NAN;
+    let before = w.particles.x.clone();
+    assert!(w.set_positions(&bad, &y).is_err());
+    assert_eq!(w.particles.x, before);
+}

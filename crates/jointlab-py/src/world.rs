@@ -391,6 +391,12 @@ impl PyWorld {
         Ok(())
     }
 
+    /// Move every disc to the given (N, 2) centres (m); contacts keep their state.
+    fn set_positions(&mut self, positions: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
+        let (x, y) = points("positions", &positions)?;
+        self.inner.set_positions(&x, &y).map_err(to_py)
+    }
+
     /// Change every disc's radius (m), keeping its density.
     fn set_radii(&mut self, radii: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
         self.inner.set_radii(&vec1(&radii)).map_err(to_py)

@@ -74,6 +74,13 @@ class PackingConfig(BaseModel):
     # specimens were always made with; more can leave fewer floaters (docs/specimen.md) but
     # changes the specimen, so it is opt-in.
     floater_rounds: int = Field(default=4, ge=1, le=64)
+    # How a floater gets its contacts: "grow" in place until it reaches its neighbours, or
+    # "seat" it in the hole of its neighbours (moved to touch three, overlapping each by the
+    # locked-in strain), which keeps a stiff packing at its stress (docs/specimen.md).
+    floater_elimination: Literal["grow", "seat"] = "grow"
+    # Stress installation steps: "affine" (the contacts' stiffness as if nothing moved; they
+    # undershoot by ~0.3) or "learned" (divided by the response the last step met).
+    stress_steering: Literal["affine", "learned"] = "affine"
     # Locked-in isotropic stress (Pa, compression positive); 0 skips installation.
     isotropic_stress: Stress = Field(default=0.0, ge=0.0)
     isotropic_stress_tolerance: float = Field(default=0.02, gt=0.0, lt=0.5)

@@ -49,6 +49,11 @@ SEAT_VMAX_DIAMETERS = 50.0
 # New contacts of a grown floater overlap by this fraction of its radius, so they carry force.
 FLOATER_OVERLAP = 1e-4
 
+# Learned stress steps (``stress_steering = "learned"``): aim at this fraction of the gap,
+# dividing the affine step by the last measured response, by at most STEER_MAX_GAIN.
+STEER_CLOSE = 0.85
+STEER_MAX_GAIN = 1.25
+
 Progress = Callable[[str, dict], None]
 # Called on the test world before it first settles (so before any bond goes in), or after
 # the bonds are in (the world then settles again).
@@ -135,6 +140,10 @@ class _Steer:
         # Floaters grow towards both blocks' discs (pk.floater_radii's ``across``).
         self.across = False
         self.steps = 0
+        # Floater seating (``floater_elimination = "seat"``): the container's walls as lines,
+        # and the overlap of a seated floater's contacts as a fraction of its radius.
+        self.walls: tuple[np.ndarray, np.ndarray] | None = None
+        self.seat_strain = FLOATER_OVERLAP
 
     def settle(self, tol: float, max_steps: int, min_steps: int = 2 * BLOCK) -> float:
         """Cycle in blocks until the equilibrium ratio is below ``tol`` (or max_steps).
@@ -182,8 +191,18 @@ class _Steer:
         response softer than S, so the steps undershoot and the stress approaches the target
         from one side: it never overshoots into unjamming, which would let the packing
         collapse and lose its porosity (a secant iteration did exactly that).
+
+        ``stress_steering = "learned"``: each step after the first is divided by the response
+        the last one met (measured change / S e, ~0.7 in a frictionless packing near jamming:
+        the non-affine relaxation), aiming at STEER_CLOSE of the gap, by at most
+        STEER_MAX_GAIN: the real response would have to be 1 / STEER_CLOSE times stiffer than
+        the last one's before a step overshoots, and a block whose step overshoots goes back to
+        the affine steps.
         """
+        learned = self.cfg.stress_steering == "learned"
         sig = self.stresses()
+        gain = np.ones(len(sig))
+        frozen = np.zeros(len(sig), dtype=bool)
         for _ in range(60):
             done = np.abs(sig - target) <= tol * target
             if np.all(done):
@@ -191,11 +210,21 @@ class _Steer:
             slope = self.slopes(emod)
             e = np.full(len(sig), MAX_SCALE_STEP)
             stiff = slope > 0
-            e[stiff] = (target - sig[stiff]) / slope[stiff]
+            e[stiff] = gain[stiff] * (target - sig[stiff]) / slope[stiff]
             e = np.where(done, 0.0, np.clip(e, -MAX_SCALE_STEP, MAX_SCALE_STEP))
             self.scale_radii(1.0 + (float(e[0]) if self.blocks is None else e[self.blocks]))
             self.settle(self.cfg.equilibrium_ratio, max_steps)
-            sig = self.stresses()
+            old, sig = sig, self.stresses()
+            if learned:
+                # Overshot (crossed the target by more than tol): affine steps from here on.
+                frozen |= (np.sign(target - sig) != np.sign(target - old)) & ~(
+                    np.abs(sig - target) <= tol * target
+                )
+                pred = slope * e
+                k = np.ones(len(sig))
+                k[pred != 0] = (sig - old)[pred != 0] / pred[pred != 0]
+                learnt = np.clip(STEER_CLOSE / np.clip(k, 1e-3, 1.0), 1.0, STEER_MAX_GAIN)
+                gain = np.where(frozen, 1.0, np.where(pred != 0, learnt, gain))
             info = dict(stress_pa=self.mean(sig), target_pa=target, porosity=self.porosity())
             if self.blocks is not None:
                 info["block_stress_pa"] = sig.tolist()
@@ -314,6 +343,7 @@ def build_specimen(
             # count), some round after round in its corners: no more than 20% past the block's
             # range.
             g.r_cap = FLOATER_MAX_RANGE * np.array([b.r_max for b in bl])[groups]
+    g.walls = pk.wall_lines(segments)
     tol = cfg.equilibrium_ratio
     # Waves cross the packing in ~sqrt(N) disc diameters; allow generously more.
     max_steps = max(20_000, int(200 * math.sqrt(n)))
@@ -338,6 +368,9 @@ def build_specimen(
     target = cfg.isotropic_stress
     aim = target if target > 0 else JAMMED_STRAIN * material.emod
     tol_s = cfg.isotropic_stress_tolerance / 2
+    # A seated floater's contacts overlap as much as the locked-in stress presses the others
+    # (strain sigma0 / E: 1e-4 at 1 GPa and 0.1 MPa, FLOATER_OVERLAP).
+    g.seat_strain = aim / float(np.max(emod))
     while True:
         _stress_and_floaters(g, aim, tol_s, emod, max_steps)
         n_now = g.porosity()
@@ -461,9 +494,16 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
         if frac <= cfg.floating_max_fraction:
             return rounds
         need = np.maximum(cfg.floating_min_contacts - pw[floaters], 1)
-        new = pk.floater_radii(
-            w.positions, w.radii, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap, g.across
-        )
+        pos = w.positions
+        if cfg.floater_elimination == "seat" and g.blocks is None:
+            # Seat what can be seated in its hole (overlaps of the locked-in strain), grow the
+            # rest in place.
+            pos, r, seated = pk.cage_floaters(pos, w.radii, floaters, g.seat_strain, g.walls)
+            floaters, need = floaters[~seated], need[~seated]
+            w.set_positions(pos)
+        else:
+            r = w.radii
+        new = pk.floater_radii(pos, r, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap, g.across)
         w.set_radii(new)
         w.set_velocities(np.zeros((len(w), 2)))
         g.settle(cfg.equilibrium_ratio, max_steps)

@@ -9,6 +9,7 @@ platform and numpy version that keeps PCG64's stream (numpy guarantees it for PC
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -319,3 +320,138 @@ def floater_radii(
         if r_cap is not None:
             out[i] = max(radii[i], min(out[i], r_cap[i]))
     return out
+
+
+# Floater caging: the nearest candidates (discs and walls) whose triplets are tried, and the
+# farthest a caged floater's centre may move (a fraction of its radius: it stays in its hole).
+CAGE_CANDIDATES = 7
+CAGE_MAX_SHIFT = 0.5
+
+
+def wall_lines(segments) -> tuple[np.ndarray, np.ndarray]:
+    """Points and inward unit normals of the container's wall segments (counter-clockwise,
+    the inside on each segment's left). The container is convex, so the half-planes of its
+    walls intersect exactly in it."""
+    p0 = np.array([s[0] for s in segments], dtype=float)
+    d = np.array([s[1] for s in segments], dtype=float) - p0
+    n = np.stack([-d[:, 1], d[:, 0]], axis=1)
+    return p0, n / np.hypot(n[:, 0], n[:, 1])[:, None]
+
+
+def cage_floaters(
+    pos: np.ndarray,
+    radii: np.ndarray,
+    floaters: np.ndarray,
+    overlap: float,
+    walls: tuple[np.ndarray, np.ndarray],
+    grow: float = 0.2,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Seat each floater in the hole of its neighbours: the disc tangent to three of them
+    (discs or walls; the problem of Apollonius), overlapping each by ``overlap`` (a fraction of
+    its radius), no larger than (1 + grow) times and no smaller than the floater, its centre
+    within CAGE_MAX_SHIFT radii of where it was, overlapping no other neighbour by more, and
+    held by its three contacts (their directions span the plane: no half-plane holds them).
+
+    Growing a floater in place until it reaches its third neighbour (:func:`floater_radii`)
+    overlaps the nearer two by the difference of the gaps, up to 0.2 r: at a locked-in
+    stress of 1e-6 E that is 1e4 times the overlap of the other contacts, and the packing
+    jams (the mean stress rose from 0.1 MPa to 1-25 MPa at 62 GPa); a seated floater carries
+    its share instead. The floaters are seated one after the other (index order), each against
+    the others' new places. Returns the new positions, radii, and which floaters were seated
+    (no triplet satisfied the conditions for the others: the caller grows them in place)."""
+    pos, out = pos.copy(), radii.copy()
+    seated = np.zeros(floaters.size, dtype=bool)
+    if floaters.size == 0:
+        return pos, out, seated
+    q, nrm = walls
+    cell = 2.2 * float(radii.max()) * (1 + grow)
+    key = np.floor(pos / cell).astype(np.int64)
+    ny = int(key[:, 1].max()) + 3
+    flat = (key[:, 0] + 1) * ny + key[:, 1] + 1
+    order = np.argsort(flat, kind="stable")
+    sorted_keys = flat[order]
+    # Triplets of the nearest candidates, nearest first (by the sum of their ranks).
+    trip = np.array(sorted(itertools.combinations(range(CAGE_CANDIDATES), 3), key=sum))
+    for m, i in enumerate(floaters):
+        cand = []
+        for dx in (-1, 0, 1):
+            base = (key[i, 0] + 1 + dx) * ny + key[i, 1] + 1
+            lo = np.searchsorted(sorted_keys, base - 1, "left")
+            hi = np.searchsorted(sorted_keys, base + 1, "right")
+            cand.append(order[lo:hi])
+        j = np.concatenate(cand)
+        j = j[j != i]
+        r0, x0 = float(out[i]), pos[i]
+        # Candidates as circles (centre, radius) and walls as lines (point, normal): the
+        # distance from a centre p to a candidate's surface is |p - c| - r or n . (p - q).
+        dgap = np.hypot(*(pos[j] - x0).T) - out[j] - r0
+        wgap = np.sum((x0 - q) * nrm, axis=1) - r0
+        near_w = np.flatnonzero(wgap < cell)
+        gaps = np.concatenate([dgap, wgap[near_w]])
+        k = min(CAGE_CANDIDATES, gaps.size)
+        if k < 3:
+            continue
+        pick = np.argsort(gaps, kind="stable")[:k]
+        is_wall = pick >= j.size
+        # Per candidate: centre or wall point, radius (0 for walls), wall normal.
+        c, rc, nw = np.zeros((k, 2)), np.zeros(k), np.zeros((k, 2))
+        c[~is_wall] = pos[j[pick[~is_wall]]]
+        rc[~is_wall] = out[j[pick[~is_wall]]]
+        c[is_wall] = q[near_w[pick[is_wall] - j.size]]
+        nw[is_wall] = nrm[near_w[pick[is_wall] - j.size]]
+        t = trip[np.all(trip < k, axis=1)]
+        z = _apollonius(c[t], rc[t], nw[t], is_wall[t], x0, r0, overlap * r0)
+        if z is None:
+            continue
+        p, R, ok = z
+        ok &= (R >= r0) & (R <= (1 + grow) * r0)
+        ok &= np.hypot(*(p - x0).T) <= CAGE_MAX_SHIFT * r0
+        if not np.any(ok):
+            continue
+        p, R = p[ok], R[ok]
+        # No other neighbour overlapped by more than the seated contacts; of the holes that
+        # are left, the largest (the floater fills it, as growing in place would).
+        dd = np.hypot(*(pos[j][None] - p[:, None]).T).T - out[j][None] - R[:, None]
+        dw = np.sum((p[:, None] - q[None]) * nrm[None], axis=2) - R[:, None]
+        clear = (dd.min(axis=1) >= -1.5 * overlap * r0) & (dw.min(axis=1) >= -1.5 * overlap * r0)
+        if not np.any(clear):
+            continue
+        best = np.flatnonzero(clear)[np.argmax(R[clear])]
+        pos[i], out[i], seated[m] = p[best], float(R[best]), True
+    return pos, out, seated
+
+
+def _apollonius(c, rc, nw, is_wall, x0, r0, delta):
+    """Newton's method for the discs (p, R) tangent to each triplet of candidates with an
+    overlap delta: |p - c| - rc - R = -delta (discs), n . (p - c) - R = -delta (walls).
+    Shapes (T, 3, ...). Returns (p, R, converged and held by its three contacts), or None."""
+    T = c.shape[0]
+    p = np.broadcast_to(x0, (T, 2)).copy()
+    R = np.full(T, r0)
+    for _ in range(12):
+        v = p[:, None, :] - c
+        dist = np.hypot(v[..., 0], v[..., 1])
+        g = np.where(is_wall[..., None], nw, v / np.where(dist > 0, dist, 1.0)[..., None])
+        d = np.where(is_wall, np.sum(nw * v, axis=2), dist - rc)
+        F = d - R[:, None] + delta
+        J = np.concatenate([g, -np.ones((T, 3, 1))], axis=2)
+        det = np.linalg.det(J)
+        good = np.abs(det) > 1e-12
+        if not np.any(good):
+            return None
+        step = np.zeros((T, 3))
+        step[good] = np.linalg.solve(J[good], F[good][..., None])[..., 0]
+        p -= step[:, :2]
+        R -= step[:, 2]
+        if np.all(np.abs(step[good]) < 1e-13 * r0):
+            break
+    v = p[:, None, :] - c
+    dist = np.hypot(v[..., 0], v[..., 1])
+    d = np.where(is_wall, np.sum(nw * v, axis=2), dist - rc)
+    conv = good & np.all(np.abs(d - R[:, None] + delta) < 1e-9 * r0, axis=1)
+    # Directions from the centre to the three contacts; held when no half-plane holds them
+    # all (the cross products of consecutive ones around the triangle share their sign).
+    u = np.where(is_wall[..., None], -nw, -v)
+    cr = [u[:, a, 0] * u[:, b, 1] - u[:, a, 1] * u[:, b, 0] for a, b in ((0, 1), (1, 2), (2, 0))]
+    held = ((cr[0] > 0) & (cr[1] > 0) & (cr[2] > 0)) | ((cr[0] < 0) & (cr[1] < 0) & (cr[2] < 0))
+    return p, R, conv & held

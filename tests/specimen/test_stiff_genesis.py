@@ -1,0 +1,102 @@
+"""Opt-in genesis for a stiff rock at a small locked-in stress (jointlab issue 3, "a 50k-particle
+specimen builds in minutes"): floaters seated in their holes (``floater_elimination = "seat"``)
+and learned stress steps (``stress_steering = "learned"``), docs/specimen.md.
+
+The seating geometry is checked against a hand-derived case; the genesis on ~1500 discs of the
+granite defaults (E = 62 GPa, 0.1 MPa locked in: sigma0 / E = 1.6e-6) against issue 3's packing
+checks. That specimen (3000 discs) takes ~13 s on one core.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from jointlab.specimen import MaterialConfig, PackingConfig, build_specimen
+from jointlab.specimen import packing as pk
+from jointlab.specimen import stress as st
+
+
+def test_floater_seated_in_an_equilateral_hole():
+    # Three discs of radius a on an equilateral triangle of side L: the disc tangent to all
+    # three, overlapping each by delta, has its centre at the centroid and radius
+    # L / sqrt(3) - a + delta. The floater starts off-centre and smaller.
+    a, L = 1.0e-3, 2.3e-3
+    tri = np.array([[0.0, 0.0], [L, 0.0], [L / 2, L * math.sqrt(3) / 2]]) + 0.01
+    centroid = tri.mean(axis=0)
+    r_hole = L / math.sqrt(3) - a
+    r0 = 0.9 * r_hole
+    pos = np.vstack([tri, centroid + (0.02 * r0, -0.03 * r0)])
+    radii = np.array([a, a, a, r0])
+    walls = pk.wall_lines([((0, 0), (1, 0)), ((1, 0), (1, 1)), ((1, 1), (0, 1)), ((0, 1), (0, 0))])
+    delta = 1e-4
+    new_pos, new_r, seated = pk.cage_floaters(pos, radii, np.array([3]), delta, walls)
+    assert seated.tolist() == [True]
+    # Newton's iteration converges to round-off: 1e-12 of a radius is far below any overlap.
+    np.testing.assert_allclose(new_pos[3], centroid, rtol=0, atol=1e-12 * a)
+    assert new_r[3] == pytest.approx(r_hole + delta * r0, rel=1e-9)
+    np.testing.assert_array_equal(new_pos[:3], pos[:3])
+    np.testing.assert_array_equal(new_r[:3], radii[:3])
+
+
+def test_floater_too_small_for_its_hole_is_left_to_grow():
+    # A hole more than 20% larger than the floater: seating would grow it past the cap, so it
+    # is not seated (the genesis then grows it in place, at most 20% per round).
+    a, L = 1.0e-3, 2.6e-3
+    tri = np.array([[0.0, 0.0], [L, 0.0], [L / 2, L * math.sqrt(3) / 2]]) + 0.01
+    r0 = 0.5 * (L / math.sqrt(3) - a)
+    pos = np.vstack([tri, tri.mean(axis=0)])
+    walls = pk.wall_lines([((0, 0), (1, 0)), ((1, 0), (1, 1)), ((1, 1), (0, 1)), ((0, 1), (0, 0))])
+    _, new_r, seated = pk.cage_floaters(pos, np.array([a, a, a, r0]), np.array([3]), 1e-4, walls)
+    assert seated.tolist() == [False] and new_r[3] == r0
+
+
+def stiff(threads):
+    side = 0.0356  # 3000 discs of 0.25-0.415 mm at porosity 0.16
+    cfg = PackingConfig(
+        width=side,
+        height=side,
+        r_min="0.25 mm",
+        r_max="0.415 mm",
+        porosity=0.16,
+        isotropic_stress="0.1 MPa",
+        seed=1,
+        floater_elimination="seat",
+        stress_steering="learned",
+    )
+    return build_specimen(cfg, MaterialConfig(), threads=threads)
+
+
+@pytest.fixture(scope="module")
+def spec():
+    return stiff(1)
+
+
+def test_stiff_specimen_meets_the_packing_checks(spec):
+    # Issue 3: porosity within 0.005 of the target, floating fraction at most 0.1%, mean
+    # isotropic stress within 5% of 0.1 MPa. (Seated floaters fill their holes only: a box of
+    # ~1000-1500 discs stays near its jamming porosity, 0.167-0.168, docs/specimen.md.)
+    assert spec.particles > 2900
+    assert abs(spec.porosity - 0.16) <= 0.005
+    pp, pw = st.contact_counts(spec.world)
+    assert np.mean(pp + pw < 3) == spec.floating_fraction <= 0.001
+    assert abs(spec.isotropic_stress_pa - 1e5) <= 0.05 * 1e5
+    # Every seated floater kept its radius within the 20% growth a round allows, so the radii
+    # stay near their range (the per-band area scaling moves them by O(1/sqrt(N)) only).
+    r = spec.world.radii
+    assert r.min() >= 0.25e-3 * 0.98 and r.max() <= 0.415e-3 * 1.2 * 1.2
+    assert spec.bonds > spec.particles
+
+
+def test_stiff_specimen_same_on_two_threads(spec):
+    s2 = stiff(2)
+    np.testing.assert_array_equal(s2.world.positions, spec.world.positions)
+    np.testing.assert_array_equal(s2.world.radii, spec.world.radii)
+    assert (s2.bonds, s2.genesis_steps) == (spec.bonds, spec.genesis_steps)
+
+
+@pytest.mark.parametrize("field", ["floater_elimination", "stress_steering"])
+def test_unknown_method_names_the_field(field):
+    with pytest.raises(ValidationError, match=field):
+        PackingConfig(width=0.01, height=0.01, r_min=1e-4, r_max=2e-4, **{field: "fast"})
