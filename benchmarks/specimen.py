@@ -3,9 +3,14 @@
 Builds a bonded square specimen of about N discs (radii uniform in 0.25-0.415 mm, ratio 1.66 as
 in Potyondy & Cundall 2004, porosity 0.16, locked-in isotropic stress 0.1 MPa, the P&C granite
 micro-parameters of MaterialConfig's defaults) and prints one JSON line per size: particles,
-seconds, porosity, floating_fraction, isotropic_stress_pa, bonds, genesis_steps, threads.
+seconds, porosity, floating_fraction, isotropic_stress_pa, bonds, genesis_steps, threads,
+cpu_seconds.
 
     python benchmarks/specimen.py --particles 10000 50000 --threads 2
+    python benchmarks/specimen.py --particles 50000 --threads 2 --stiff   # seat + learned
+
+``--stiff`` turns on the opt-in genesis for stiff rock at a small locked-in stress
+(``floater_elimination = "seat"``, ``stress_steering = "learned"``, docs/specimen.md).
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import time
 
 from jointlab.specimen import MaterialConfig, PackingConfig, build_specimen
 
@@ -29,6 +35,7 @@ def main() -> None:
     ap.add_argument("--particles", type=int, nargs="+", default=[10000])
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--stiff", action="store_true", help="seat floaters, learned stress steps")
     a = ap.parse_args()
     for n in a.particles:
         side = side_for(n)
@@ -40,8 +47,11 @@ def main() -> None:
             porosity=POROSITY,
             isotropic_stress=1e5,
             seed=a.seed,
+            **(dict(floater_elimination="seat", stress_steering="learned") if a.stiff else {}),
         )
+        cpu = time.process_time()
         s = build_specimen(cfg, MaterialConfig(), threads=a.threads)
+        cpu = time.process_time() - cpu
         out = {
             k: s.summary()[k]
             for k in ("particles", "seconds", "porosity", "floating_fraction", "bonds")
@@ -50,6 +60,9 @@ def main() -> None:
             isotropic_stress_pa=s.isotropic_stress_pa,
             genesis_steps=s.genesis_steps,
             threads=a.threads,
+            stiff=a.stiff,
+            # All threads' CPU time: unlike the wall clock it does not count time stopped.
+            cpu_seconds=round(cpu, 1),
         )
         print(json.dumps(out), flush=True)
 
