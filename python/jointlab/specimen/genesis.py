@@ -1,6 +1,6 @@
 """Bonded-particle specimen genesis (Potyondy & Cundall 2004, with a friction-controlled
 porosity after Chareyre et al. 2002). The procedure, its parameters and its sources are in
-docs/specimen.md; the engine does every time step, Python only steers between blocks.
+docs/specimen.md; the engine does every time step, Python only steers between settles.
 
 The same steps make shear box genesis (paper 002): with a :class:`Divider` the two blocks on
 either side of it are placed with their own radius ranges and pressed against it as a
@@ -23,8 +23,8 @@ from jointlab.specimen import stress as st
 from jointlab.specimen.config import MaterialConfig, PackingConfig
 from jointlab.specimen.divider import BLOCKS, Divider
 
-# Steps per block between two looks at the packing: the engine runs ~1e7 particle-steps/s,
-# so even at 1k discs a block is ~20 ms against < 1 ms of numpy.
+# Steps between two looks at the equilibrium ratio (inside the engine, World.cycle_until): a
+# settle takes 500-20000 steps, so stopping within 250 of equilibrium costs little.
 BLOCK = 250
 # Each expansion stage grows radii by at most 10%: touching discs then overlap by at most
 # 0.2 r, well inside the engine's 0.5 r guard.

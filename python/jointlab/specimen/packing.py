@@ -364,7 +364,9 @@ def cage_floaters(
     if floaters.size == 0:
         return pos, out, seated
     q, nrm = walls
-    cell = 2.2 * float(radii.max()) * (1 + grow)
+    # A seated disc (at most (1 + grow) r_max, moved by at most CAGE_MAX_SHIFT r) reaches
+    # neighbours whose centres lie within (2 + grow + CAGE_MAX_SHIFT) r_max: one cell around.
+    cell = (2.0 + grow + CAGE_MAX_SHIFT) * float(radii.max()) * 1.05
     key = np.floor(pos / cell).astype(np.int64)
     ny = int(key[:, 1].max()) + 3
     flat = (key[:, 0] + 1) * ny + key[:, 1] + 1
@@ -400,7 +402,8 @@ def cage_floaters(
         c[is_wall] = q[near_w[pick[is_wall] - j.size]]
         nw[is_wall] = nrm[near_w[pick[is_wall] - j.size]]
         t = trip[np.all(trip < k, axis=1)]
-        z = _apollonius(c[t], rc[t], nw[t], is_wall[t], x0, r0, overlap * r0)
+        with np.errstate(all="ignore"):  # a diverging triplet ends non-finite: rejected
+            z = _apollonius(c[t], rc[t], nw[t], is_wall[t], x0, r0, overlap * r0)
         if z is None:
             continue
         p, R, ok = z
