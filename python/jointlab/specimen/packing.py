@@ -241,6 +241,29 @@ def _spread(v: np.ndarray) -> np.ndarray:
     return v
 
 
+class _CellIndex:
+    """Discs binned in square cells of side ``cell`` (at least the largest search distance),
+    for the discs in the 3 x 3 cells around one of them."""
+
+    def __init__(self, pos: np.ndarray, cell: float):
+        self.key = np.floor(pos / cell).astype(np.int64)
+        self.ny = int(self.key[:, 1].max()) + 3
+        flat = (self.key[:, 0] + 1) * self.ny + self.key[:, 1] + 1
+        self.order = np.argsort(flat, kind="stable")
+        self.sorted_keys = flat[self.order]
+
+    def around(self, i: int) -> np.ndarray:
+        """The other discs in the 3 x 3 cells around disc ``i``, column by column."""
+        cand = []
+        for dx in (-1, 0, 1):
+            base = (self.key[i, 0] + 1 + dx) * self.ny + self.key[i, 1] + 1
+            lo = np.searchsorted(self.sorted_keys, base - 1, "left")
+            hi = np.searchsorted(self.sorted_keys, base + 1, "right")
+            cand.append(self.order[lo:hi])
+        j = np.concatenate(cand)
+        return j[j != i]
+
+
 def floater_radii(
     pos: np.ndarray,
     radii: np.ndarray,
@@ -269,22 +292,11 @@ def floater_radii(
     if floaters.size == 0:
         return out
     cell = 2.2 * float(radii.max())
-    key = np.floor(pos / cell).astype(np.int64)
-    ny = int(key[:, 1].max()) + 3
-    flat = (key[:, 0] + 1) * ny + key[:, 1] + 1
-    order = np.argsort(flat, kind="stable")
-    sorted_keys = flat[order]
+    cells = _CellIndex(pos, cell)
     is_floater = np.zeros(len(radii), dtype=bool)
     is_floater[floaters] = True
     for i, k in zip(floaters, need, strict=True):
-        cand = []
-        for dx in (-1, 0, 1):
-            base = (key[i, 0] + 1 + dx) * ny + key[i, 1] + 1
-            lo = np.searchsorted(sorted_keys, base - 1, "left")
-            hi = np.searchsorted(sorted_keys, base + 1, "right")
-            cand.append(order[lo:hi])
-        j = np.concatenate(cand)
-        j = j[j != i]
+        j = cells.around(i)
         if blocks is not None and not across:
             j = j[blocks[j] == blocks[i]]
         if j.size == 0:
@@ -367,22 +379,11 @@ def cage_floaters(
     # A seated disc (at most (1 + grow) r_max, moved by at most CAGE_MAX_SHIFT r) reaches
     # neighbours whose centres lie within (2 + grow + CAGE_MAX_SHIFT) r_max: one cell around.
     cell = (2.0 + grow + CAGE_MAX_SHIFT) * float(radii.max()) * 1.05
-    key = np.floor(pos / cell).astype(np.int64)
-    ny = int(key[:, 1].max()) + 3
-    flat = (key[:, 0] + 1) * ny + key[:, 1] + 1
-    order = np.argsort(flat, kind="stable")
-    sorted_keys = flat[order]
+    cells = _CellIndex(pos, cell)
     # Triplets of the nearest candidates, nearest first (by the sum of their ranks).
     trip = np.array(sorted(itertools.combinations(range(CAGE_CANDIDATES), 3), key=sum))
     for m, i in enumerate(floaters):
-        cand = []
-        for dx in (-1, 0, 1):
-            base = (key[i, 0] + 1 + dx) * ny + key[i, 1] + 1
-            lo = np.searchsorted(sorted_keys, base - 1, "left")
-            hi = np.searchsorted(sorted_keys, base + 1, "right")
-            cand.append(order[lo:hi])
-        j = np.concatenate(cand)
-        j = j[j != i]
+        j = cells.around(i)
         r0, x0 = float(out[i]), pos[i]
         # Candidates as circles (centre, radius) and walls as lines (point, normal): the
         # distance from a centre p to a candidate's surface is |p - c| - r or n . (p - q).
