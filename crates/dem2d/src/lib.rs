@@ -15,6 +15,7 @@ pub mod error;
 pub mod forces;
 pub mod grid;
 pub mod integrate;
+pub mod isa;
 pub mod joints;
 pub mod measure;
 pub mod output;

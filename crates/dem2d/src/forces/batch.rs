@@ -11,6 +11,7 @@ use crate::contact::law::linear_lanes::{self, LaneIn, LaneOut, LaneParams, PairK
 use crate::contact::law::parallel_bond_lanes::{self, BondIn, BondOut, BondParams};
 use crate::contact::store::{ContactOut, Half};
 use crate::contact::{ContactLaw, ContactState, LinearLaw, ParallelBondLaw};
+use crate::isa::{self, Isa};
 
 impl Bodies<'_> {
     /// `v[idx[i]]` for each lane.
@@ -195,18 +196,14 @@ impl PairChunk<'_> {
         out: &mut [ContactOut],
         s: &mut ForceStats,
     ) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has just been found to support AVX-512F.
-                return unsafe { self.lanes_avx512(b, st, out, s) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: as above, for AVX2.
-                return unsafe { self.lanes_avx2(b, st, out, s) };
-            }
+        match isa::best() {
+            // SAFETY (both): isa::best found the CPU supports the instruction set.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe { self.lanes_avx512(b, st, out, s) },
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe { self.lanes_avx2(b, st, out, s) },
+            _ => self.lanes_body(b, st, out, s),
         }
-        self.lanes_body(b, st, out, s)
     }
 
     #[cfg(target_arch = "x86_64")]

@@ -10,6 +10,7 @@
 
 use super::{damp, IntegrateStats, Rows, StepParams};
 use crate::contact::store::Gather;
+use crate::isa::{self, Isa};
 use crate::particles::fix;
 
 /// Particles per batch (two AVX-512 registers of f64 per quantity, as in the force pass).
@@ -30,18 +31,14 @@ impl Rows<'_> {
         sp: StepParams,
         s: &mut IntegrateStats,
     ) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has just been found to support AVX-512F.
-                return unsafe { self.batched_avx512(gather, sp, s) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: as above, for AVX2.
-                return unsafe { self.batched_avx2(gather, sp, s) };
-            }
+        match isa::best() {
+            // SAFETY (both): isa::best found the CPU supports the instruction set.
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => unsafe { self.batched_avx512(gather, sp, s) },
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => unsafe { self.batched_avx2(gather, sp, s) },
+            _ => self.batched_body(gather, sp, s),
         }
-        self.batched_body(gather, sp, s)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -326,7 +323,8 @@ mod tests {
             .collect()
     }
 
-    /// The batch path must give the scalar loop's results bit for bit (NaN payloads aside, see
+    /// The batch path, as dispatched and in each of its builds, must give the scalar loop's
+    /// results bit for bit (NaN payloads aside, see
     /// forces/batch.rs): every array it writes and every sum.
     #[test]
     fn batched_integration_matches_the_scalar_loop_bit_for_bit() {
@@ -341,39 +339,48 @@ mod tests {
             let adj = Adjacency::build(p0.len(), &pp, &pw);
             assert!((0..p0.len()).any(|i| adj.pp.of(i).len() > 8), "a long row");
             let gather = adj.gather(pp.out.as_flattened(), pw.out.as_flattened());
-            let run = |batched: bool| {
+            // 0: the scalar loop; 1: the batch path as dispatched; 2: its x86-64 baseline
+            // build; 3: its AVX2 build, where the CPU has AVX2.
+            let run = |variant: u8| {
                 let mut p = p0.clone();
                 let (c, a) = parts(&mut p);
                 let mut rows = Rows::new(c, &a);
                 let mut s = IntegrateStats::default();
-                let finite = if batched {
-                    rows.batched(&gather, sp, &mut s)
-                } else {
-                    rows.scalar::<false>(0, &gather, sp, &mut s)
+                let finite = match variant {
+                    0 => rows.scalar::<false>(0, &gather, sp, &mut s),
+                    1 => rows.batched(&gather, sp, &mut s),
+                    #[cfg(target_arch = "x86_64")]
+                    3 if std::arch::is_x86_feature_detected!("avx2") => {
+                        // SAFETY: the CPU supports AVX2.
+                        unsafe { rows.batched_avx2(&gather, sp, &mut s) }
+                    }
+                    _ => rows.batched_body(&gather, sp, &mut s),
                 };
                 let s = rows.finish(finite, s);
                 (p, s)
             };
-            let (pa, sa) = run(false);
-            let (pb, sb) = run(true);
-            for (name, a, b) in [
-                ("x", &pa.x, &pb.x),
-                ("y", &pa.y, &pb.y),
-                ("vx", &pa.vx, &pb.vx),
-                ("vy", &pa.vy, &pb.vy),
-                ("w", &pa.w, &pb.w),
-                ("theta", &pa.theta, &pb.theta),
-                ("fx", &pa.fx, &pb.fx),
-                ("fy", &pa.fy, &pb.fy),
-                ("moment", &pa.moment, &pb.moment),
-            ] {
-                assert_eq!(bits(a), bits(b), "seed {seed}: {name}");
+            let (pa, sa) = run(0);
+            for variant in 1..4 {
+                let (pb, sb) = run(variant);
+                for (name, a, b) in [
+                    ("x", &pa.x, &pb.x),
+                    ("y", &pa.y, &pb.y),
+                    ("vx", &pa.vx, &pb.vx),
+                    ("vy", &pa.vy, &pb.vy),
+                    ("w", &pa.w, &pb.w),
+                    ("theta", &pa.theta, &pb.theta),
+                    ("fx", &pa.fx, &pb.fx),
+                    ("fy", &pa.fy, &pb.fy),
+                    ("moment", &pa.moment, &pb.moment),
+                ] {
+                    assert_eq!(bits(a), bits(b), "seed {seed}, variant {variant}: {name}");
+                }
+                let sums = |s: &IntegrateStats| {
+                    bits(&[s.max_disp2, s.damping_work, s.constraint_work, s.body_work])
+                };
+                assert_eq!(sums(&sa), sums(&sb), "seed {seed}, variant {variant}: sums");
+                assert_eq!(sa.nonfinite, sb.nonfinite, "seed {seed}, variant {variant}");
             }
-            let sums = |s: &IntegrateStats| {
-                bits(&[s.max_disp2, s.damping_work, s.constraint_work, s.body_work])
-            };
-            assert_eq!(sums(&sa), sums(&sb), "seed {seed}: sums");
-            assert_eq!(sa.nonfinite, sb.nonfinite);
             if seed % 2 == 1 {
                 assert_eq!(sa.nonfinite, Some(37));
             } else {

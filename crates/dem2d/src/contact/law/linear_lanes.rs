@@ -2,7 +2,7 @@
 //! common case, a chunk of contacts that all use one linear law without dashpots.
 //!
 //! Each lane performs exactly the IEEE operations of `LinearLaw::force` and of the force pass's
-//! pair kernel (forces.rs), in the same order, so every lane's result is the same bit for bit as
+//! pair kernel (forces/mod.rs), in the same order, so every lane's result is the same bit for bit as
 //! the scalar path's (Rust never fuses a multiply and an add on its own). The loops over lanes
 //! have no branches, only selects, so the compiler turns them into vector instructions: the
 //! square root and the two divisions of each contact then cost a fraction of their scalar
@@ -106,7 +106,7 @@ pub struct LaneOut {
     pub fast: L,
 }
 
-/// One contact's geometry, as the pair kernel computes it (forces.rs).
+/// One contact's geometry, as the pair kernel computes it (forces/mod.rs).
 #[derive(Clone, Copy, Debug)]
 pub struct Geo {
     pub d2: f64,
