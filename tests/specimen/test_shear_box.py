@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from jointlab.engine import World
+from jointlab.errors import JointlabError
 from jointlab.specimen import MaterialConfig, PackingConfig, Region
 from jointlab.specimen.divider import BLOCKS
 from jointlab.specimen.interface import penetration
@@ -285,6 +286,12 @@ def test_block_radius_range_too_large_for_its_block():
     # A block taking the packing's range names that field.
     with pytest.raises(JointError, match=r"packing\.r_max \(the lower block's range\)"):
         shear_box_divider([[0.0, 0.0015], [0.024, 0.0015]], packing())
+
+
+def test_floater_seating_is_refused_with_the_divider():
+    # Seating knows the container's walls, not the divider: refused, not silently replaced.
+    with pytest.raises(JointlabError, match="floater_elimination"):
+        build_jointed_specimen(packing(floater_elimination="seat"), MAT, PLANAR)
 
 
 def test_regions_are_refused():

@@ -279,6 +279,13 @@ def build_specimen(
     """
     t0 = time.perf_counter()
     cfg = packing
+    if divider is not None and cfg.floater_elimination == "seat":
+        # Seating looks for holes among the discs and the container's walls, not the divider:
+        # refused rather than quietly grown in place.
+        raise JointlabError(
+            'specimen.floater_elimination: "seat" is for single packings; shear box genesis '
+            'grows its floaters ("grow", or [joint] floaters_across_divider)'
+        )
     log: list[tuple[str, dict]] = []
 
     def report(stage: str, info: dict) -> None:
@@ -495,7 +502,7 @@ def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
             return rounds
         need = np.maximum(cfg.floating_min_contacts - pw[floaters], 1)
         pos = w.positions
-        if cfg.floater_elimination == "seat" and g.blocks is None:
+        if cfg.floater_elimination == "seat":
             # Seat what can be seated in its hole (overlaps of the locked-in strain), grow the
             # rest in place.
             pos, r, seated = pk.cage_floaters(pos, w.radii, floaters, g.seat_strain, g.walls)
