@@ -116,7 +116,7 @@ impl World {
             }
             // The force on whichever body is on side 2 (output half 1 is body b's).
             let b_up = sb == 1;
-            let f = list.out[c][b_up as usize].f;
+            let f = list.out[c].half(b_up as usize).f;
             s.force[0] += f[0];
             s.force[1] += f[1];
             let own = list.law[c] == jt.law;
@@ -223,10 +223,10 @@ impl World {
             }
             let xc = contact_point(p, a, b);
             if inside[a] {
-                add(xc, a, pp.out[c][0].f);
+                add(xc, a, pp.out[c].half(0).f);
             }
             if inside[b] {
-                add(xc, b, pp.out[c][1].f);
+                add(xc, b, pp.out[c].f);
             }
         }
         let pw = &self.pw;
@@ -237,7 +237,7 @@ impl World {
                 continue;
             }
             let xc = self.walls[wi as usize].contact_point(p.x[b], p.y[b], p.r[b]);
-            add(xc, b, pw.out[c][1].f);
+            add(xc, b, pw.out[c].f);
         }
         let scale = -(1.0 - porosity) / volume;
         MeasureOut {

@@ -65,7 +65,7 @@ impl World {
             v.law.push(list.law[c]);
             v.normal.push(fn_);
             v.shear.push(fs);
-            v.force.push(list.out[c][1].f);
+            v.force.push(list.out[c].f);
             v.point.push(point);
         }
         v

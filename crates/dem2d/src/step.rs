@@ -383,7 +383,7 @@ impl World {
         }
         for (c, id) in self.pw.ids.iter().enumerate() {
             let w = &mut self.walls[id[0] as usize];
-            let o = &self.pw.out[c][0]; // the wall's half: reaction on the wall
+            let o = self.pw.out[c].half(0); // the wall's half: reaction on the wall
             w.force[0] += o.f[0];
             w.force[1] += o.f[1];
             let law: &Law = &self.laws[self.pw.law[c] as usize];
@@ -403,8 +403,8 @@ impl World {
         let si = integrate(
             &mut self.particles,
             &self.adj,
-            self.pp.out.as_flattened(),
-            self.pw.out.as_flattened(),
+            &self.pp.out,
+            &self.pw.out,
             sp,
             par,
         );
@@ -422,7 +422,7 @@ impl World {
         let mut boundary = 0.0;
         for (c, id) in self.pw.ids.iter().enumerate() {
             let v = self.walls[id[0] as usize].velocity;
-            let f = self.pw.out[c][1].f; // force on the particle
+            let f = self.pw.out[c].f; // force on the particle
             boundary += (f[0] * v[0] + f[1] * v[1]) * dt;
         }
         for w in &mut self.walls {

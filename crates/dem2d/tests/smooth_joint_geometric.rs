@@ -97,7 +97,7 @@ fn head_on_geometric_normal_force_is_kn_a_times_extent_overlap() {
                 "x_b {x_b} step {k}: {fn_} vs {expect}"
             );
             assert_eq!(fs, 0.0);
-            let out = w.pp.out[0];
+            let out = [w.pp.out[0].half(0), w.pp.out[0].half(1)];
             assert_eq!((out[0].m, out[1].m), (0.0, 0.0), "central normal force");
             if x_b == 0.0 {
                 assert_eq!(u, 1.0);
@@ -365,7 +365,7 @@ fn geometric_force_is_continuous_at_contact_creation() {
         let (f_nj, f_n) = (scale * (ww - 0.5 * u * dw), 0.5 * scale * dw);
         let expect = [f_n * nx, f_nj + f_n * ny];
         let got = if !w.pp.is_empty() {
-            w.pp.out[0][1].f
+            w.pp.out[0].f
         } else {
             [0.0, 0.0]
         };
@@ -419,7 +419,7 @@ fn geometric_contact_life_conserves_energy() {
         worst = worst.max((total(&w) - e0).abs());
         strain_max = strain_max.max(w.energy_report().strain);
         if !w.pp.is_empty() {
-            fx_max = fx_max.max(w.pp.out[0][1].f[0].abs());
+            fx_max = fx_max.max(w.pp.out[0].f[0].abs());
         }
     }
     let end = (total(&w) - e0).abs();
@@ -479,7 +479,7 @@ fn geometric_resting_joint_settles_under_constant_load() {
     w.cycle(50_000).unwrap();
     let ke = w.energy_report().kinetic;
     let sink = (R - dt_touch + 1e-5) - w.particles.y[2] - 1e-5; // closure beyond D_t
-    let fy: f64 = (0..w.pp.len()).map(|c| w.pp.out[c][1].f[1]).sum();
+    let fy: f64 = (0..w.pp.len()).map(|c| w.pp.out[c].f[1]).sum();
     eprintln!("kinetic {ke:e} J, closure beyond D_t {sink:e} m, joint force {fy} N vs {p_load}");
     assert!(ke < 1e-12, "kinetic energy {ke} J");
     assert!((fy - p_load).abs() < 1e-6 * p_load, "{fy} vs {p_load}");

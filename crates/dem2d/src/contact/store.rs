@@ -9,17 +9,38 @@ use serde::{Deserialize, Serialize};
 use crate::contact::{ContactState, Law};
 
 /// What one contact does to one of its bodies this step: force (N/m) and moment (N m/m),
-/// lever arm included.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// lever arm included. A view of one side of a [`ContactOut`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Half {
     pub f: [f64; 2],
     pub m: f64,
 }
 
-/// Force output of one contact for the step: `[on body a, on body b]`. Storing both halves
-/// (rather than one force and a sign) lets the per-particle gather be a branch-free sum over
-/// half-contact indices `2 c + side`.
-pub type ContactOut = [Half; 2];
+/// Force output of one contact for the step: the force on body b (body a gets its exact
+/// opposite: every law here obeys Newton's third law, and IEEE negation is exact) and the
+/// moments on a and on b. 32 bytes rather than two 24-byte halves: the force pass writes this
+/// and the per-particle gather reads it every step, and at 200k particles those bytes, not the
+/// arithmetic, set the pace (benchmarks/README.md, session 5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ContactOut {
+    /// Force on body b (on a: `-f`).
+    pub f: [f64; 2],
+    /// Moment on body a, on body b.
+    pub m: [f64; 2],
+}
+
+impl ContactOut {
+    /// Body `side`'s half (0: body a, 1: body b).
+    #[inline]
+    pub fn half(&self, side: usize) -> Half {
+        let f = if side == 0 {
+            [-self.f[0], -self.f[1]]
+        } else {
+            self.f
+        };
+        Half { f, m: self.m[side] }
+    }
+}
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ContactList {
@@ -87,7 +108,7 @@ impl ContactList {
                 new_ids.next();
             }
         }
-        next.out = vec![[Half::default(); 2]; next.ids.len()];
+        next.out = vec![ContactOut::default(); next.ids.len()];
         *self = next;
     }
 
@@ -114,31 +135,47 @@ impl ContactList {
 
 /// Per-particle lists of the half-contacts that act on it (compressed sparse rows), so that
 /// forces are gathered per particle in a fixed order: no atomics, the same sums for any
-/// thread count. `pp` entries index the flattened particle-pair outputs (`2 c + side`, side 0
-/// for body a, 1 for body b); `pw` entries index the flattened particle-wall outputs (always
+/// thread count. `pp` entries are half-contact numbers `2 c + side` of the particle-pair list
+/// (side 0 for body a, 1 for body b); `pw` entries those of the particle-wall list (always
 /// side 1, the particle).
+///
+/// In a list sorted by (a, b) with a < b, particle i's row is its side-b halves (contacts
+/// with a < i) followed by its side-a halves (a = i). The gather sums rows that fit the heads
+/// below as four side-b halves, added, then four side-a halves, subtracted (the same sum: x +
+/// (-f) is x - f in IEEE arithmetic), so that it needs no per-entry sign.
 #[derive(Clone, Debug, Default)]
 pub struct Adjacency {
     pub pp: Csr,
     pub pw: Csr,
-    /// The first [`ROW`] entries of each `pp` row, padded with [`PAD`]: the gather sums a
-    /// fixed number of halves per particle, so its loop has no data-dependent exit to
-    /// mispredict (callgrind's branch model put 0.9 mispredictions per particle-step there,
-    /// about 60% of the step's). Longer rows go on from `pp` after these.
-    pp_head: Vec<[u32; ROW]>,
+    /// Each `pp` row's side-b then side-a halves as contact numbers, [`HALF_ROW`] of each,
+    /// padded with [`PAD`]: the gather sums a fixed number of halves per particle, so its loop
+    /// has no data-dependent exit to mispredict (callgrind's branch model put 0.9
+    /// mispredictions per particle-step there, about 60% of the step's). A row with more than
+    /// [`HALF_ROW`] halves of a side has an empty head and is summed entry by entry.
+    pp_head: Vec<[u32; 2 * HALF_ROW]>,
+    /// Where each `pp` row's entry-by-entry part starts: the row's end if the head holds it,
+    /// its start if not.
+    pp_rest: Vec<u32>,
 }
 
-/// Halves summed per particle without a loop exit; rows longer than this (rare outside very
-/// polydisperse packings) take a second, variable loop for the rest.
-pub const ROW: usize = 8;
+/// Halves of each side summed per particle without a loop exit. Rows with more (a few per
+/// cent of a dense packing's) are summed by a second, variable loop.
+pub const HALF_ROW: usize = 4;
 
-/// Padding entry of a fixed-width row: it reads [`NEG_ZERO`], whose addition leaves every
-/// sum exactly as it was (x + -0.0 == x for every x, including +0.0 and -0.0).
-const PAD: u32 = u32::MAX;
+/// Padding contact number of a head: past any real contact ([`Csr::build`] keeps half-contact
+/// numbers below 2^32 - 1, so contacts below 2^31 - 1), it reads one of the neutral outputs,
+/// whose addition ([`PAD_B`]: -0.0) or subtraction ([`PAD_A`]: +0.0) leaves every sum
+/// exactly as it was, -0.0 included.
+const PAD: u32 = u32::MAX >> 1;
 
-const NEG_ZERO: Half = Half {
+const PAD_B: ContactOut = ContactOut {
     f: [-0.0, -0.0],
-    m: -0.0,
+    m: [-0.0, -0.0],
+};
+
+const PAD_A: ContactOut = ContactOut {
+    f: [0.0, 0.0],
+    m: [-0.0, -0.0],
 };
 
 /// Rows of half-contact indices. Only [`Csr::build`] makes one, which guarantees what the
@@ -155,6 +192,11 @@ pub struct Csr {
 impl Csr {
     /// Rows for `n` particles from (particle, entry) pairs given in the order they must be summed.
     fn build(n: usize, halves: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Csr {
+        // Real entries stay below u32::MAX, so contact numbers below PAD.
+        assert!(
+            halves < u32::MAX as usize,
+            "too many contacts for u32 half-contact indices"
+        );
         let mut start = vec![0u32; n + 1];
         for (p, _) in items.clone() {
             start[p as usize + 1] += 1;
@@ -195,35 +237,51 @@ impl Adjacency {
             .enumerate()
             .map(|(c, id)| (id[1], 2 * c as u32 + 1));
         let pp = Csr::build(n_particles, 2 * pp.len(), pp_items);
-        let pp_head = (0..n_particles)
-            .map(|i| {
-                let mut row = [PAD; ROW];
-                for (slot, &e) in row.iter_mut().zip(pp.of(i)) {
-                    *slot = e;
+        let mut pp_head = vec![[PAD; 2 * HALF_ROW]; n_particles];
+        let mut pp_rest = vec![0u32; n_particles];
+        for (i, (head, rest)) in pp_head.iter_mut().zip(&mut pp_rest).enumerate() {
+            let row = pp.of(i);
+            let nb = row.iter().take_while(|&&e| e & 1 == 1).count();
+            let (b, a) = row.split_at(nb);
+            // Side b then side a, each short enough: the head sums it all. (A row with a
+            // side-b half after a side-a one, which a sorted list never has, is summed
+            // entry by entry too.)
+            if b.len() <= HALF_ROW && a.len() <= HALF_ROW && a.iter().all(|&e| e & 1 == 0) {
+                for (slot, &e) in head.iter_mut().zip(b) {
+                    *slot = e >> 1;
                 }
-                row
-            })
-            .collect();
+                for (slot, &e) in head[HALF_ROW..].iter_mut().zip(a) {
+                    *slot = e >> 1;
+                }
+                *rest = pp.start[i + 1];
+            } else {
+                *rest = pp.start[i];
+            }
+        }
         Adjacency {
             pp,
             pw: Csr::build(n_particles, 2 * pw.len(), pw_items),
             pp_head,
+            pp_rest,
         }
     }
 
     pub fn is_for(&self, n_particles: usize) -> bool {
-        self.pp.start.len() == n_particles + 1 && self.pw.start.len() == n_particles + 1
+        self.pp.start.len() == n_particles + 1
+            && self.pw.start.len() == n_particles + 1
+            && self.pp_rest.len() == n_particles
     }
 
-    /// The gather over these rows from the flattened outputs of the lists they were built from.
+    /// The gather over these rows from the outputs of the lists they were built from.
     /// Panics if the outputs are not those lists' (an engine bug, not an input error): that
     /// one check is what makes every read in [`Gather::sum`] safe without its own.
-    pub fn gather<'a>(&'a self, pp: &'a [Half], pw: &'a [Half]) -> Gather<'a> {
+    pub fn gather<'a>(&'a self, pp: &'a [ContactOut], pw: &'a [ContactOut]) -> Gather<'a> {
         assert!(
-            pp.len() == self.pp.halves && pw.len() == self.pw.halves,
+            2 * pp.len() == self.pp.halves && 2 * pw.len() == self.pw.halves,
             "adjacency built for other contact lists"
         );
         assert_eq!(self.pp.start.len(), self.pw.start.len());
+        assert_eq!(self.pp_rest.len() + 1, self.pp.start.len());
         Gather { adj: self, pp, pw }
     }
 }
@@ -231,8 +289,8 @@ impl Adjacency {
 /// Per-particle sums of half-contact outputs, in the fixed row order.
 pub struct Gather<'a> {
     adj: &'a Adjacency,
-    pp: &'a [Half],
-    pw: &'a [Half],
+    pp: &'a [ContactOut],
+    pw: &'a [ContactOut],
 }
 
 impl Gather<'_> {
@@ -245,32 +303,138 @@ impl Gather<'_> {
     /// row order, then its walls.
     #[inline(always)]
     pub fn sum(&self, i: usize, mut acc: [f64; 3]) -> [f64; 3] {
-        let add = |acc: &mut [f64; 3], h: &Half| {
-            acc[0] += h.f[0];
-            acc[1] += h.f[1];
-            acc[2] += h.m;
-        };
-        // A select, not a branch: padding reads the neutral half.
-        for &e in &self.adj.pp_head[i] {
-            add(&mut acc, self.pp.get(e as usize).unwrap_or(&NEG_ZERO));
+        // Selects, not branches: padding reads a neutral output.
+        let head = &self.adj.pp_head[i];
+        for &c in &head[..HALF_ROW] {
+            let o = self.pp.get(c as usize).unwrap_or(&PAD_B);
+            acc[0] += o.f[0];
+            acc[1] += o.f[1];
+            acc[2] += o.m[1];
+        }
+        for &c in &head[HALF_ROW..] {
+            let o = self.pp.get(c as usize).unwrap_or(&PAD_A);
+            acc[0] -= o.f[0];
+            acc[1] -= o.f[1];
+            acc[2] += o.m[0];
         }
         assert!(i < self.rows());
-        for (csr, halves, skip) in [(&self.adj.pp, self.pp, ROW), (&self.adj.pw, self.pw, 0)] {
-            // SAFETY: i < rows, so start[i] and start[i + 1] exist; rows span entries and
-            // entries index below `halves`, which `gather` checked is `halves.len()` (Csr::build).
-            unsafe {
-                let (s, e) = (
-                    *csr.start.get_unchecked(i) as usize,
-                    *csr.start.get_unchecked(i + 1) as usize,
-                );
-                for j in s + skip.min(e - s)..e {
-                    add(
-                        &mut acc,
-                        halves.get_unchecked(*csr.entries.get_unchecked(j) as usize),
-                    );
+        // Half-contact `e` is side `e & 1` of contact `e >> 1`; side a's force is the stored
+        // one negated (exactly, as the laws stored it before the outputs were shared).
+        let add = |acc: &mut [f64; 3], o: &ContactOut, e: u32| {
+            let side = (e & 1) as usize;
+            let f = if side == 0 { [-o.f[0], -o.f[1]] } else { o.f };
+            acc[0] += f[0];
+            acc[1] += f[1];
+            acc[2] += o.m[side];
+        };
+        let adj = self.adj;
+        // SAFETY: i < rows, so pp_rest[i] (gather checked its length), start[i] and
+        // start[i + 1] exist; pp_rest[i] is start[i] or start[i + 1] of the same row; rows
+        // span entries and entries index below `halves` = 2 outs.len(), which `gather`
+        // checked (Csr::build), so e >> 1 < outs.len().
+        unsafe {
+            let rows = [
+                (*adj.pp_rest.get_unchecked(i), &adj.pp, self.pp),
+                (*adj.pw.start.get_unchecked(i), &adj.pw, self.pw),
+            ];
+            for (s, csr, outs) in rows {
+                let e = *csr.start.get_unchecked(i + 1) as usize;
+                for j in s as usize..e {
+                    let h = *csr.entries.get_unchecked(j);
+                    add(&mut acc, outs.get_unchecked((h >> 1) as usize), h);
                 }
             }
         }
         acc
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::LinearState;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    fn list(ids: Vec<[u32; 2]>, rng: &mut Pcg64) -> ContactList {
+        let mut l = ContactList::default();
+        let mut v = || match rng.random_range(0..8) {
+            0 => 0.0,
+            1 => -0.0,
+            _ => rng.random_range(-1.0..1.0),
+        };
+        for id in ids {
+            l.ids.push(id);
+            l.law.push(0);
+            l.state.push(ContactState::Linear(LinearState::default()));
+            l.out.push(ContactOut {
+                f: [v(), v()],
+                m: [v(), v()],
+            });
+        }
+        l
+    }
+
+    /// The gather must give, bit for bit, the plain sum of each particle's halves in row
+    /// order (its particle pairs in list order, then its walls), side a's force being the
+    /// stored one negated, for rows its heads hold and rows they do not; and its padding must
+    /// leave a -0.0 sum -0.0 (a +0.0 added, or a -0.0 subtracted, would turn it into +0.0).
+    #[test]
+    fn gather_is_the_plain_sum_of_the_halves() {
+        let n = 60u32;
+        let mut rng = Pcg64::seed_from_u64(7);
+        let mut pairs: Vec<[u32; 2]> = (0..90)
+            .map(|_| {
+                let a = rng.random_range(0..n - 10);
+                [a, a + rng.random_range(1..10)]
+            })
+            .collect();
+        // Particle 0 gets more side-a halves than a head holds, particle 45 more side-b
+        // ones; particle n - 1 none at all.
+        pairs.extend((1..12).map(|b| [0, b]));
+        pairs.extend((38..45).map(|a| [a, 45]));
+        pairs.retain(|p| p[1] != n - 1);
+        pairs.sort_unstable();
+        pairs.dedup();
+        let walls: Vec<[u32; 2]> = (0..n - 1).step_by(4).map(|b| [b % 3, b]).collect();
+        let (pp, pw) = (list(pairs, &mut rng), list(walls, &mut rng));
+        let adj = Adjacency::build(n as usize, &pp, &pw);
+        // Both kinds of rows are there: summed by the head, and entry by entry.
+        let by_head = (0..n as usize).filter(|&i| adj.pp_rest[i] == adj.pp.start[i + 1]);
+        assert!(by_head.count() > n as usize / 2);
+        for i in [0, 45] {
+            assert!(adj.pp_rest[i] == adj.pp.start[i] && !adj.pp.of(i).is_empty());
+        }
+        let g = adj.gather(&pp.out, &pw.out);
+        for i in 0..n {
+            for start in [0.0, -0.0] {
+                let mut want = [start; 3];
+                let mut add = |h: Half| {
+                    want[0] += h.f[0];
+                    want[1] += h.f[1];
+                    want[2] += h.m;
+                };
+                for (c, id) in pp.ids.iter().enumerate() {
+                    for (side, &body) in id.iter().enumerate() {
+                        if body == i {
+                            add(pp.out[c].half(side));
+                        }
+                    }
+                }
+                for (c, id) in pw.ids.iter().enumerate() {
+                    if id[1] == i {
+                        add(pw.out[c].half(1));
+                    }
+                }
+                let got = g.sum(i as usize, [start; 3]);
+                assert_eq!(
+                    got.map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "particle {i}"
+                );
+            }
+        }
+        let empty = g.sum(n as usize - 1, [-0.0; 3]);
+        assert!(empty.iter().all(|x| x.to_bits() == (-0.0f64).to_bits()));
     }
 }

@@ -9,7 +9,7 @@
 use super::{pair_kernel, Bodies, ForceStats, PairChunk};
 use crate::contact::law::linear_lanes::{self, LaneIn, LaneOut, LaneParams, PairKin, LANES};
 use crate::contact::law::parallel_bond_lanes::{self, BondIn, BondOut, BondParams};
-use crate::contact::store::{ContactOut, Half};
+use crate::contact::store::ContactOut;
 use crate::contact::{ContactLaw, ContactState, LinearLaw, ParallelBondLaw};
 use crate::isa::{self, Isa};
 
@@ -47,19 +47,13 @@ pub(super) trait LaneLaw {
     );
 }
 
-/// The halves of lane `i`.
+/// The output of lane `i`.
 #[inline(always)]
-fn halves(h: &linear_lanes::Halves, i: usize) -> ContactOut {
-    [
-        Half {
-            f: [h.afx[i], h.afy[i]],
-            m: h.ma[i],
-        },
-        Half {
-            f: [h.bfx[i], h.bfy[i]],
-            m: h.mb[i],
-        },
-    ]
+fn output(h: &linear_lanes::Outs, i: usize) -> ContactOut {
+    ContactOut {
+        f: [h.fx[i], h.fy[i]],
+        m: [h.ma[i], h.mb[i]],
+    }
 }
 
 /// The linear law's batch form (dashpot-free).
@@ -114,7 +108,7 @@ impl LaneLaw for LinearLanes<'_> {
     ) {
         if let ContactState::Linear(x) = x {
             (x.fs, x.fn_) = (res.fs[i], res.fn_[i]);
-            *o = halves(&res.out, i);
+            *o = output(&res.out, i);
             s.friction += res.friction[i];
             s.active += (x.fn_ > 0.0) as usize;
         }
@@ -179,7 +173,7 @@ impl LaneLaw for BondLanes<'_> {
             if let Some(b) = x.bond.as_deref_mut() {
                 (b.fn_b, b.fs_b, b.m_b) = (res.fn_b[i], res.fs_b[i], res.m_b[i]);
             }
-            *o = halves(&res.out, i);
+            *o = output(&res.out, i);
             s.friction += res.friction[i];
             s.active += (x.bond.is_some() || x.lin.fn_ > 0.0) as usize;
         }
@@ -246,7 +240,7 @@ impl PairChunk<'_> {
             B::state(x),
         ) {
             (Some(pair), Some(x)) => pair_kernel(b.law(), x, &pair, o, s),
-            _ => *o = [Half::default(); 2],
+            _ => *o = ContactOut::default(),
         };
         let bodies = self.bodies;
         let mut inp = B::In::default();
@@ -372,7 +366,7 @@ mod tests {
 
     fn bits(o: &[ContactOut]) -> Vec<u64> {
         o.iter()
-            .flat_map(|h| h.iter().flat_map(|h| [h.f[0], h.f[1], h.m]))
+            .flat_map(|o| [o.f[0], o.f[1], o.m[0], o.m[1]])
             .map(to_bits)
             .collect()
     }
@@ -432,7 +426,7 @@ mod tests {
         // build; 3: its AVX2 build, where the CPU has AVX2.
         let run = |variant: u8| {
             let mut st = st0.to_vec();
-            let mut out = vec![[Half::default(); 2]; st.len()];
+            let mut out = vec![ContactOut::default(); st.len()];
             let mut s = ForceStats::default();
             match variant {
                 0 => chunk.uniform(b.law(), &mut st, &mut out, &mut s, B::state),

@@ -4,8 +4,7 @@
 
 use crate::contact::law::linear_lanes::LaneParams;
 use crate::contact::law::parallel_bond_lanes::BondParams;
-use crate::contact::store::ContactOut;
-use crate::contact::store::{ContactList, Half};
+use crate::contact::store::{ContactList, ContactOut};
 use crate::contact::{with_law, ContactLaw, ContactState, FailureInfo, Geometry, Law};
 use crate::par::map_chunks2;
 use crate::particles::Particles;
@@ -170,7 +169,7 @@ impl PairChunk<'_> {
         for (k, (x, o)) in st.iter_mut().zip(out.iter_mut()).enumerate() {
             match (self.pair(k), state_of(x)) {
                 (Some(pair), Some(x)) => pair_kernel(l, x, &pair, o, s),
-                _ => *o = [Half::default(); 2],
+                _ => *o = ContactOut::default(),
             }
         }
     }
@@ -187,14 +186,14 @@ impl PairChunk<'_> {
     ) {
         for (k, (x, o)) in st.iter_mut().zip(out.iter_mut()).enumerate() {
             let Some(pair) = self.pair(k) else {
-                *o = [Half::default(); 2];
+                *o = ContactOut::default();
                 continue;
             };
             with_law!(
                 &laws[law[k] as usize],
                 x,
                 |l, x| pair_kernel(l, x, &pair, o, s),
-                *o = [Half::default(); 2]
+                *o = ContactOut::default()
             )
         }
     }
@@ -285,7 +284,7 @@ fn pair_kernel<L: ContactLaw>(
     let sum = ra + rb;
     if d2 >= sum * sum && !lw.persistent(st) {
         lw.open(st);
-        *out = [Half::default(); 2];
+        *out = ContactOut::default();
         return;
     }
     let d = d2.sqrt();
@@ -324,16 +323,10 @@ fn pair_kernel<L: ContactLaw>(
     } else {
         o.f
     };
-    *out = [
-        Half {
-            f: [-f[0], -f[1]],
-            m: -cross(ca, o.f) - o.couple,
-        },
-        Half {
-            f,
-            m: cross(cb, o.f) + o.couple,
-        },
-    ];
+    *out = ContactOut {
+        f,
+        m: [-cross(ca, o.f) - o.couple, cross(cb, o.f) + o.couple],
+    };
     if let Some(f) = o.failed {
         s.failures.push((q.c, f));
     }
@@ -386,7 +379,7 @@ pub fn particle_walls(
                 &laws[law[c] as usize],
                 &mut st[k],
                 |l, x| wall_kernel(l, x, &q, &mut out[k], &mut s),
-                out[k] = [Half::default(); 2]
+                out[k] = ContactOut::default()
             )
         }
         s
@@ -421,7 +414,7 @@ fn wall_kernel<L: ContactLaw>(
     let d2 = dx * dx + dy * dy;
     if d2 >= rb * rb && !lw.persistent(st) {
         lw.open(st);
-        *out = [Half::default(); 2];
+        *out = ContactOut::default();
         return;
     }
     let d = d2.sqrt();
@@ -452,17 +445,11 @@ fn wall_kernel<L: ContactLaw>(
         dt: q.dt,
     };
     let o = lw.force(&g, st);
-    // The wall's half carries the reaction on the wall; walls do not rotate.
-    *out = [
-        Half {
-            f: [-o.f[0], -o.f[1]],
-            m: 0.0,
-        },
-        Half {
-            f: o.f,
-            m: cross(cb, o.f) + o.couple,
-        },
-    ];
+    // Side a, the wall, gets the reaction -f; walls do not rotate.
+    *out = ContactOut {
+        f: o.f,
+        m: [0.0, cross(cb, o.f) + o.couple],
+    };
     s.friction += o.friction;
     s.dashpot += o.dashpot;
     s.active += lw.active(st) as usize;

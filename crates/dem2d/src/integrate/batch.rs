@@ -222,7 +222,7 @@ impl Batch {
 mod tests {
     use super::super::parts;
     use super::*;
-    use crate::contact::store::{Adjacency, ContactList, Half};
+    use crate::contact::store::{Adjacency, ContactList, ContactOut};
     use crate::contact::{ContactState, LinearState};
     use crate::particles::Particles;
     use rand::{Rng, SeedableRng};
@@ -271,18 +271,15 @@ mod tests {
             })
             .collect();
         let out = |rng: &mut Pcg64| {
-            let mut h = || {
-                let f = |rng: &mut Pcg64| match rng.random_range(0..10) {
-                    0 => 0.0,
-                    1 => -0.0,
-                    _ => rng.random_range(-1.0..1.0),
-                };
-                Half {
-                    f: [f(rng), f(rng)],
-                    m: f(rng),
-                }
+            let f = |rng: &mut Pcg64| match rng.random_range(0..10) {
+                0 => 0.0,
+                1 => -0.0,
+                _ => rng.random_range(-1.0..1.0),
             };
-            [h(), h()]
+            ContactOut {
+                f: [f(rng), f(rng)],
+                m: [f(rng), f(rng)],
+            }
         };
         let mut pp = ContactList::default();
         let mut ids: Vec<[u32; 2]> = (0..n as u32)
@@ -338,7 +335,7 @@ mod tests {
             let (p0, pp, pw) = case(seed);
             let adj = Adjacency::build(p0.len(), &pp, &pw);
             assert!((0..p0.len()).any(|i| adj.pp.of(i).len() > 8), "a long row");
-            let gather = adj.gather(pp.out.as_flattened(), pw.out.as_flattened());
+            let gather = adj.gather(&pp.out, &pw.out);
             // 0: the scalar loop; 1: the batch path as dispatched; 2: its x86-64 baseline
             // build; 3: its AVX2 build, where the CPU has AVX2.
             let run = |variant: u8| {

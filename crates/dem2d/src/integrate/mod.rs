@@ -5,7 +5,7 @@
 //! rotation. Local damping (Cundall 1987): F_d = -alpha |F| sign(v) per degree of freedom, with
 //! v the latest (mid-step) velocity.
 
-use crate::contact::store::{Adjacency, Gather, Half};
+use crate::contact::store::{Adjacency, ContactOut, Gather};
 use crate::par::{map_items, split_mut};
 use crate::particles::{fix, Particles};
 
@@ -285,8 +285,8 @@ fn parts(p: &mut Particles) -> (Chunk<'_>, Fixed<'_>) {
 pub fn integrate(
     p: &mut Particles,
     adj: &Adjacency,
-    pp: &[Half],
-    pw: &[Half],
+    pp: &[ContactOut],
+    pw: &[ContactOut],
     sp: StepParams,
     parallel: bool,
 ) -> IntegrateStats {

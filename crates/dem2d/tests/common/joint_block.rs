@@ -130,7 +130,7 @@ impl Block {
             }
             let [a, _] = w.pp.ids[c];
             let side = if p.group[a as usize] == 1 { 0 } else { 1 };
-            let h = w.pp.out[c][side].f;
+            let h = w.pp.out[c].half(side).f;
             f[0] += h[0];
             f[1] += h[1];
         }

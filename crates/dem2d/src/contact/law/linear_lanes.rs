@@ -57,38 +57,33 @@ pub struct LaneIn {
     pub fs: L,
 }
 
-/// The halves of each lane's contact output: force and moment on body a, then on body b.
+/// Each lane's contact output (store.rs's ContactOut): the force on body b (on a, its
+/// opposite) and the moments on a and on b.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Halves {
-    pub afx: L,
-    pub afy: L,
+pub struct Outs {
+    pub fx: L,
+    pub fy: L,
     pub ma: L,
-    pub bfx: L,
-    pub bfy: L,
     pub mb: L,
 }
 
-impl Halves {
+impl Outs {
     /// Lane `k`'s halves for the force `f` on b and the couple `couple` on b, with the lever
     /// arms of `g` (the pair kernel's output expressions).
     #[inline(always)]
     pub fn set(&mut self, k: usize, g: &Geo, f: [f64; 2], couple: f64) {
-        self.afx[k] = -f[0];
-        self.afy[k] = -f[1];
+        self.fx[k] = f[0];
+        self.fy[k] = f[1];
         self.ma[k] = -(g.ca[0] * f[1] - g.ca[1] * f[0]) - couple;
-        self.bfx[k] = f[0];
-        self.bfy[k] = f[1];
         self.mb[k] = (g.cb[0] * f[1] - g.cb[1] * f[0]) + couple;
     }
 
     /// Lane `k` carries nothing: +0.0 in every half, as an open contact's output.
     #[inline(always)]
     pub fn clear(&mut self, k: usize) {
-        self.afx[k] = 0.0;
-        self.afy[k] = 0.0;
+        self.fx[k] = 0.0;
+        self.fy[k] = 0.0;
         self.ma[k] = 0.0;
-        self.bfx[k] = 0.0;
-        self.bfy[k] = 0.0;
         self.mb[k] = 0.0;
     }
 }
@@ -96,7 +91,7 @@ impl Halves {
 /// Results of one batch. For a lane with `fast[k] == false` nothing here is meaningful.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct LaneOut {
-    pub out: Halves,
+    pub out: Outs,
     /// The state after the step: stored shear force and elastic normal force.
     pub fs: L,
     pub fn_: L,

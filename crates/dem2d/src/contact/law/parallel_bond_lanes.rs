@@ -6,7 +6,7 @@
 //! Lanes left to the scalar kernel: a bond that breaks this step (the crack is logged there,
 //! and the bond's box is dropped), besides the linear batch's irregular geometries.
 
-use super::linear_lanes::{geometry, linear_part, Halves, LaneParams, PairKin, LANES};
+use super::linear_lanes::{geometry, linear_part, LaneParams, Outs, PairKin, LANES};
 use super::parallel_bond::ParallelBondLaw;
 
 type L = [f64; LANES];
@@ -53,7 +53,7 @@ pub struct BondIn {
 /// Results of one batch. For a lane with `fast[k] == false` nothing here is meaningful.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BondOut {
-    pub out: Halves,
+    pub out: Outs,
     /// The linear part's state after the step.
     pub fs: L,
     pub fn_: L,
