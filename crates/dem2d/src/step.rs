@@ -6,7 +6,7 @@ use crate::contact::{Law, Pair};
 use crate::error::{Error, Result};
 use crate::forces;
 use crate::grid::Grid;
-use crate::integrate::{integrate, StepParams};
+use crate::integrate::{integrate, store_resultants, StepParams};
 use crate::par::{map_items, CHUNK};
 use crate::world::{TimeStep, World};
 
@@ -87,7 +87,12 @@ impl World {
         // they are still zero, and the strain energy with them).
         let mut reference = None;
         for k in 1..=n {
-            self.step_once()?;
+            // Only the last step stores the particles' resultants; a step that fails leaves
+            // those of its own force pass, for inspection.
+            if let Err(e) = self.step_once(k == n) {
+                self.store_resultants();
+                return Err(e);
+            }
             if k == 1 && n >= ENERGY_CHECK {
                 reference = Some(self.energy_report());
             } else if k % ENERGY_CHECK == 0 {
@@ -336,7 +341,31 @@ impl World {
         self.dt = safety * dt;
     }
 
-    fn step_once(&mut self) -> Result<()> {
+    fn step_params(&self, store_forces: bool) -> StepParams {
+        StepParams {
+            dt: self.dt,
+            local_damping: self.params.local_damping,
+            gravity: self.params.gravity,
+            applied: self.applied_loads,
+            store_forces,
+        }
+    }
+
+    /// The particles' resultant forces and moments from the last force pass's outputs.
+    fn store_resultants(&mut self) {
+        if self.adj.is_for(self.particles.len()) {
+            let sp = self.step_params(true);
+            store_resultants(
+                &mut self.particles,
+                &self.adj,
+                &self.pp.out,
+                &self.pw.out,
+                sp,
+            );
+        }
+    }
+
+    fn step_once(&mut self, store_forces: bool) -> Result<()> {
         if self.needs_rebuild() {
             self.rebuild()?;
         }
@@ -394,12 +423,7 @@ impl World {
             }
         }
 
-        let sp = StepParams {
-            dt,
-            local_damping: self.params.local_damping,
-            gravity: self.params.gravity,
-            applied: self.applied_loads,
-        };
+        let sp = self.step_params(store_forces);
         let si = integrate(
             &mut self.particles,
             &self.adj,

@@ -93,3 +93,47 @@ fn corrupt_checkpoints_are_errors() {
     assert!(err.contains("format version 99"), "{err}");
     assert!(World::load("/nonexistent/dir/x.ckpt").is_err());
 }
+
+/// The particles' resultant forces are stored by the last step of each call only (and by a
+/// step that fails): after any split of the same steps into calls, and after the same failure
+/// reached in one call or step by step, they are the same bits. No gravity, so the steps take
+/// the batch path, which is the one that skips the store.
+#[test]
+fn resultants_do_not_depend_on_how_the_steps_are_split() {
+    let make = || {
+        let mut w = packing_world(24, 24, 7, params(|_| {}), 0.5);
+        w.walls[2].velocity = [0.0, -0.02];
+        w
+    };
+    let resultants = |w: &World| -> Vec<u64> {
+        let p = &w.particles;
+        [&p.fx, &p.fy, &p.moment]
+            .iter()
+            .flat_map(|v| v.iter().map(|x| x.to_bits()))
+            .collect()
+    };
+    let (mut a, mut b) = (make(), make());
+    a.cycle(300).unwrap();
+    for _ in 0..300 {
+        b.cycle(1).unwrap();
+    }
+    assert_eq!(a.state_checksum(), b.state_checksum());
+    assert_eq!(resultants(&a), resultants(&b));
+    assert!(a.particles.fx.iter().any(|&f| f != 0.0));
+    // The top wall driven into the packing far too fast: the overlap guard trips.
+    for w in [&mut a, &mut b] {
+        w.walls[2].velocity = [0.0, -200.0];
+    }
+    let ta = a.time;
+    assert!(a.cycle(10_000).is_err());
+    let mut failed = false;
+    for _ in 0..10_000 {
+        if b.cycle(1).is_err() {
+            failed = true;
+            break;
+        }
+    }
+    assert!(failed && a.time > ta);
+    assert_eq!(a.time.to_bits(), b.time.to_bits());
+    assert_eq!(resultants(&a), resultants(&b));
+}

@@ -71,16 +71,18 @@ impl Rows<'_> {
         for k0 in (0..full).step_by(LANES) {
             let r = k0..k0 + LANES;
             // The gather stays scalar, one particle at a time (vector gathers of the outputs
-            // were slower on this CPU), straight into the force arrays.
+            // were slower on this CPU).
+            let (mut f0, mut f1, mut mo) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
             for l in 0..LANES {
-                let [f0, f1, mo] = gather.sum(self.c.start + k0 + l, [0.0; 3]);
-                (self.c.fx[k0 + l], self.c.fy[k0 + l], self.c.moment[k0 + l]) = (f0, f1, mo);
+                [f0[l], f1[l], mo[l]] = gather.sum(self.c.start + k0 + l, [0.0; 3]);
             }
-            let (f0, f1, mo) = (
-                *lanes(self.c.fx, k0),
-                *lanes(self.c.fy, k0),
-                *lanes(self.c.moment, k0),
-            );
+            if sp.store_forces {
+                (
+                    *lanes(self.c.fx, k0),
+                    *lanes(self.c.fy, k0),
+                    *lanes(self.c.moment, k0),
+                ) = (f0, f1, mo);
+            }
             let fixity: [u8; LANES] = self.a.fixity[r.clone()].try_into().expect("LANES long");
             let copy = |v: &[f64]| -> [f64; LANES] { v[r.clone()].try_into().expect("LANES long") };
             // The batch is copied into local arrays, which the compiler knows alias nothing, so
@@ -220,7 +222,7 @@ impl Batch {
 
 #[cfg(test)]
 mod tests {
-    use super::super::parts;
+    use super::super::{parts, store_resultants};
     use super::*;
     use crate::contact::store::{Adjacency, ContactList, ContactOut};
     use crate::contact::{ContactState, LinearState};
@@ -322,7 +324,8 @@ mod tests {
 
     /// The batch path, as dispatched and in each of its builds, must give the scalar loop's
     /// results bit for bit (NaN payloads aside, see
-    /// forces/batch.rs): every array it writes and every sum.
+    /// forces/batch.rs): every array it writes and every sum; and without storing the
+    /// resultants, everything else, the resultants then coming from store_resultants.
     #[test]
     fn batched_integration_matches_the_scalar_loop_bit_for_bit() {
         let sp = StepParams {
@@ -330,6 +333,7 @@ mod tests {
             local_damping: 0.7,
             gravity: [0.0, 0.0],
             applied: false,
+            store_forces: true,
         };
         for seed in 0..10 {
             let (p0, pp, pw) = case(seed);
@@ -346,6 +350,13 @@ mod tests {
                 let finite = match variant {
                     0 => rows.scalar::<false>(0, &gather, sp, &mut s),
                     1 => rows.batched(&gather, sp, &mut s),
+                    4 => {
+                        let sp = StepParams {
+                            store_forces: false,
+                            ..sp
+                        };
+                        rows.batched(&gather, sp, &mut s)
+                    }
                     #[cfg(target_arch = "x86_64")]
                     3 if std::arch::is_x86_feature_detected!("avx2") => {
                         // SAFETY: the CPU supports AVX2.
@@ -357,8 +368,16 @@ mod tests {
                 (p, s)
             };
             let (pa, sa) = run(0);
-            for variant in 1..4 {
-                let (pb, sb) = run(variant);
+            for variant in 1..5 {
+                let (mut pb, sb) = run(variant);
+                if variant == 4 {
+                    // Not stored: the batches leave the resultants as they were (the tail,
+                    // scalar, stores them); store_resultants then writes the scalar loop's.
+                    let full = p0.len() - p0.len() % LANES;
+                    assert_eq!(bits(&pb.fx[..full]), bits(&p0.fx[..full]));
+                    assert_eq!(bits(&pb.fx[full..]), bits(&pa.fx[full..]));
+                    store_resultants(&mut pb, &adj, &pp.out, &pw.out, sp);
+                }
                 for (name, a, b) in [
                     ("x", &pa.x, &pb.x),
                     ("y", &pa.y, &pb.y),

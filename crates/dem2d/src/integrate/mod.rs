@@ -18,6 +18,11 @@ pub struct StepParams {
     pub gravity: [f64; 2],
     /// Whether any particle carries an applied load (skips three array reads when not).
     pub applied: bool,
+    /// Whether to write each particle's resultant force and moment to its arrays. Only the
+    /// last step of a call needs them (nothing inside a run reads them): skipping the store
+    /// saves 24 bytes written per particle and step. The batch path honours it; the scalar
+    /// loop (chunk tails, gravity, applied loads) always stores.
+    pub store_forces: bool,
 }
 
 /// Reductions of one integration pass, summed in chunk order.
@@ -61,6 +66,38 @@ fn damp(f: f64, v: f64, alpha: f64) -> f64 {
         0.0
     } else {
         d
+    }
+}
+
+/// What the gather of a particle's contact forces starts from: its applied load and its
+/// weight.
+#[inline(always)]
+fn body_force(sp: &StepParams, m: f64, applied: [f64; 3]) -> [f64; 3] {
+    let mut base = [0.0; 3];
+    if sp.applied {
+        base = applied;
+    }
+    if sp.gravity != [0.0, 0.0] {
+        base[0] += m * sp.gravity[0];
+        base[1] += m * sp.gravity[1];
+    }
+    base
+}
+
+/// Write every particle's resultant force and moment from the contact outputs of the last
+/// force pass, exactly as a storing integration step writes them (same sums, same order), for
+/// a run that stopped on a step that did not store them.
+pub fn store_resultants(
+    p: &mut Particles,
+    adj: &Adjacency,
+    pp: &[ContactOut],
+    pw: &[ContactOut],
+    sp: StepParams,
+) {
+    let gather = adj.gather(pp, pw);
+    for i in 0..p.len() {
+        let base = body_force(&sp, p.m[i], [p.ax[i], p.ay[i], p.am[i]]);
+        [p.fx[i], p.fy[i], p.moment[i]] = gather.sum(i, base);
     }
 }
 
@@ -136,16 +173,11 @@ impl<'a> Rows<'a> {
         let (fixity, x_ref, y_ref) = (&self.a.fixity[..n], &self.a.x_ref[..n], &self.a.y_ref[..n]);
         let mut finite = true;
         for k in from..n {
-            let mut base = [0.0; 3];
-            if BODY {
-                if sp.applied {
-                    base = [ax[k], ay[k], am[k]];
-                }
-                if gravity {
-                    base[0] += m[k] * gx;
-                    base[1] += m[k] * gy;
-                }
-            }
+            let base = if BODY {
+                body_force(&sp, m[k], [ax[k], ay[k], am[k]])
+            } else {
+                [0.0; 3]
+            };
             // Gather in the fixed adjacency order: particle pairs, then walls.
             let [f0, f1, mo] = gather.sum(self.c.start + k, base);
             fx[k] = f0;
