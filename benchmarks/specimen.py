@@ -8,9 +8,12 @@ cpu_seconds.
 
     python benchmarks/specimen.py --particles 10000 50000 --threads 2
     python benchmarks/specimen.py --particles 50000 --threads 2 --stiff   # seat + learned
+    python benchmarks/specimen.py --particles 10000 --threads 2 --grow    # growth only
 
-``--stiff`` turns on the opt-in genesis for stiff rock at a small locked-in stress
-(``floater_elimination = "seat"``, ``stress_steering = "learned"``, docs/specimen.md).
+The default genesis grows floaters and seats the ones growth leaves (``floater_elimination =
+"grow_then_seat"``). ``--stiff`` turns on the opt-in genesis for stiff rock at a small locked-in
+stress (``floater_elimination = "seat"``, ``stress_steering = "learned"``); ``--grow`` growth
+only (``floater_elimination = "grow"``, the default before the fallback); docs/specimen.md.
 """
 
 from __future__ import annotations
@@ -35,8 +38,14 @@ def main() -> None:
     ap.add_argument("--particles", type=int, nargs="+", default=[10000])
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--stiff", action="store_true", help="seat floaters, learned stress steps")
+    how = ap.add_mutually_exclusive_group()
+    how.add_argument("--stiff", action="store_true", help="seat floaters, learned stress steps")
+    how.add_argument("--grow", action="store_true", help="grow floaters only, no seating")
     a = ap.parse_args()
+    if a.stiff:
+        opts = dict(floater_elimination="seat", stress_steering="learned")
+    else:
+        opts = dict(floater_elimination="grow") if a.grow else {}
     for n in a.particles:
         side = side_for(n)
         cfg = PackingConfig(
@@ -47,7 +56,7 @@ def main() -> None:
             porosity=POROSITY,
             isotropic_stress=1e5,
             seed=a.seed,
-            **(dict(floater_elimination="seat", stress_steering="learned") if a.stiff else {}),
+            **opts,
         )
         cpu = time.process_time()
         s = build_specimen(cfg, MaterialConfig(), threads=a.threads)
@@ -60,6 +69,7 @@ def main() -> None:
             isotropic_stress_pa=s.isotropic_stress_pa,
             genesis_steps=s.genesis_steps,
             threads=a.threads,
+            floater_elimination=s.packing.floater_elimination,
             stiff=a.stiff,
             # All threads' CPU time: unlike the wall clock it does not count time stopped.
             cpu_seconds=round(cpu, 1),

@@ -77,7 +77,10 @@ class PackingConfig(BaseModel):
     # How a floater gets its contacts: "grow" in place until it reaches its neighbours, or
     # "seat" it in the hole of its neighbours (moved to touch three, overlapping each by the
     # locked-in strain), which keeps a stiff packing at its stress (docs/specimen.md).
-    floater_elimination: Literal["grow", "seat"] = "grow"
+    # "grow_then_seat": grow, and only if the specimen then has more floaters than
+    # floating_max_fraction (stiff rock), seat the rest and make it again; a specimen that met
+    # the target by growth is the one "grow" makes, bit for bit. Shear box genesis grows only.
+    floater_elimination: Literal["grow_then_seat", "grow", "seat"] = "grow_then_seat"
     # Stress installation steps: "affine" (the contacts' stiffness as if nothing moved; they
     # undershoot by ~0.3) or "learned" (divided by the response the last step met).
     stress_steering: Literal["affine", "learned"] = "affine"

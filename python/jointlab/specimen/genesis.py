@@ -140,8 +140,8 @@ class _Steer:
         # Floaters grow towards both blocks' discs (pk.floater_radii's ``across``).
         self.across = False
         self.steps = 0
-        # Floater seating (``floater_elimination = "seat"``): the container's walls as lines,
-        # and the overlap of a seated floater's contacts as a fraction of its radius.
+        # Floater seating ("seat", or the fallback of "grow_then_seat"): the container's walls
+        # as lines, and the overlap of a seated floater's contacts as a fraction of its radius.
         self.walls: tuple[np.ndarray, np.ndarray] | None = None
         self.seat_strain = FLOATER_OVERLAP
 
@@ -273,6 +273,12 @@ def build_specimen(
     its block's r_max; ``seat``: the top wall's servo seats the upper block under the locked-in
     stress once the divider has gone.
 
+    The default ``floater_elimination = "grow_then_seat"``: a single packing (no divider) whose
+    bonded specimen the growth left with more floaters than ``floating_max_fraction`` has its
+    floaters seated in the genesis world and its test world made again (``before_bonds`` is
+    then called on the new one too); a specimen that met the target by growth is the one
+    ``"grow"`` makes, bit for bit.
+
     Raises :class:`JointlabError` when the porosity target cannot be reached at the requested
     locked-in stress (the message gives the porosity reached and what to change). The result
     is bitwise the same for the same configs whatever ``threads`` is.
@@ -284,7 +290,8 @@ def build_specimen(
         # refused rather than quietly grown in place.
         raise JointlabError(
             'specimen.floater_elimination: "seat" is for single packings; shear box genesis '
-            'grows its floaters ("grow", or [joint] floaters_across_divider)'
+            'grows its floaters ("grow", or the default, which grows only there; or [joint] '
+            "floaters_across_divider)"
         )
     log: list[tuple[str, dict]] = []
 
@@ -379,7 +386,7 @@ def build_specimen(
     # (strain sigma0 / E: 1e-4 at 1 GPa and 0.1 MPa, FLOATER_OVERLAP).
     g.seat_strain = aim / float(np.max(emod))
     while True:
-        _stress_and_floaters(g, aim, tol_s, emod, max_steps)
+        _stress_and_floaters(g, aim, tol_s, emod, max_steps, cfg.floater_elimination == "seat")
         n_now = g.porosity()
         report("friction", dict(friction=mu, porosity=n_now, steps=g.steps))
         if n_now <= cfg.porosity + cfg.porosity_tolerance / 2 or mu == 0:
@@ -392,35 +399,63 @@ def build_specimen(
     # Its normal forces equal the genesis ones (same deformability stiffness, absolute normal
     # force); the genesis shear forces (at most mu Fn, mu small by now) are not carried over,
     # so the world settles once more before the bonds go in.
-    fw = World(gw.positions, gw.radii, cfg.density, groups, threads=threads)
-    fw.define_law("rock", "linear_pbond", **mats[0].rock_params())
-    fw.define_law("platen", "linear", **material.platen_params())
-    fw.set_default_law("rock")
-    wall_ids = [fw.add_wall(p0, p1, "platen") for p0, p1 in segments]
-    if before_bonds is not None:
-        before_bonds(fw)
-    if divider is None:
-        f = _Steer(fw, area, cfg, report)
-    else:
-        # The blocks stay apart until they are bonded (paper 002 section 4, steps 1-4): an
-        # unbonded block let go of its wall relaxes by ~sigma0 / E, which unjams a packing
-        # at sigma0 / E ~ 1e-4, and its boundary discs then wander into the hollows of the
-        # other block's surface. The temporary wall comes after its own law, so the laws and
-        # walls that stay are numbered as without it.
-        fw.define_law("divider", "linear", **wall_law)
-        temporary_ids = [fw.add_wall(p0, p1, "divider") for p0, p1 in temporary]
-        # The upper block's own rock, if any, after every law the lab tests number.
-        for k, m in enumerate(mats[1:], start=1):
-            fw.define_law(ROCK_LAWS[k], "linear_pbond", **m.rock_params())
-            fw.assign_law(k, k, ROCK_LAWS[k])
-        f = _Steer(fw, area, cfg, report, groups, areas)
-    f.settle(tol, max_steps)
-    f.install_stress(aim, tol_s, emod, max_steps)
+    def test_world() -> tuple[World, _Steer, list[int], list[int], int]:
+        fw = World(gw.positions, gw.radii, cfg.density, groups, threads=threads)
+        fw.define_law("rock", "linear_pbond", **mats[0].rock_params())
+        fw.define_law("platen", "linear", **material.platen_params())
+        fw.set_default_law("rock")
+        wall_ids = [fw.add_wall(p0, p1, "platen") for p0, p1 in segments]
+        temporary_ids: list[int] = []
+        if before_bonds is not None:
+            before_bonds(fw)
+        if divider is None:
+            f = _Steer(fw, area, cfg, report)
+        else:
+            # The blocks stay apart until they are bonded (paper 002 section 4, steps 1-4): an
+            # unbonded block let go of its wall relaxes by ~sigma0 / E, which unjams a packing
+            # at sigma0 / E ~ 1e-4, and its boundary discs then wander into the hollows of the
+            # other block's surface. The temporary wall comes after its own law, so the laws
+            # and walls that stay are numbered as without it.
+            fw.define_law("divider", "linear", **wall_law)
+            temporary_ids = [fw.add_wall(p0, p1, "divider") for p0, p1 in temporary]
+            # The upper block's own rock, if any, after every law the lab tests number.
+            for k, m in enumerate(mats[1:], start=1):
+                fw.define_law(ROCK_LAWS[k], "linear_pbond", **m.rock_params())
+                fw.assign_law(k, k, ROCK_LAWS[k])
+            f = _Steer(fw, area, cfg, report, groups, areas)
+        f.settle(tol, max_steps)
+        f.install_stress(aim, tol_s, emod, max_steps)
+        gap = cfg.bond_gap_ratio * float(fw.radii.min())
+        # bonded=False leaves an unbonded granular specimen of the same packing (a control:
+        # it must have no tensile strength).
+        bonds = sum(fw.install_bonds(ROCK_LAWS[k], gap) for k in range(len(mats))) if bonded else 0
+        return fw, f, wall_ids, temporary_ids, bonds
+
+    fw, f, wall_ids, temporary_ids, bonds = test_world()
+    # 6. Fallback of the default ("grow_then_seat", single packings): a specimen the growth
+    # left with too many floaters (stiff rock at a small locked-in stress, docs/specimen.md)
+    # is given up; the genesis world, where the growth ended, seats its floaters in one round,
+    # its stress is installed again, and the test world is made again from it, until the
+    # specimen meets the target (at most floater_rounds times). The check is the final one
+    # (bonded pairs count as contacts): the genesis world's own count, of touching contacts
+    # only, kept 2-4 seated discs of 1500 flickering round after round at overlaps of
+    # sigma0 / E ~ 1e-6 r, which the bond gap covers. A specimen that met the target by growth
+    # is the one "grow" makes, bit for bit.
+    spent = 0
+    fallback = cfg.floater_elimination == "grow_then_seat" and divider is None
+    for _ in range(cfg.floater_rounds if fallback else 0):
+        left = _floating(fw, cfg)
+        if left <= cfg.floating_max_fraction:
+            break
+        report("seating", dict(floating_fraction=left, steps=g.steps))
+        floaters, pw = _floaters(g, cfg)
+        if floaters.size == 0:
+            break
+        _floater_round(g, cfg, floaters, pw, True, max_steps)
+        g.install_stress(aim, tol_s, emod, max_steps)
+        spent += f.steps
+        fw, f, wall_ids, temporary_ids, bonds = test_world()
     r_now = fw.radii
-    gap = cfg.bond_gap_ratio * float(r_now.min())
-    # bonded=False leaves an unbonded granular specimen of the same packing (a control: it
-    # must have no tensile strength).
-    bonds = sum(fw.install_bonds(ROCK_LAWS[k], gap) for k in range(len(mats))) if bonded else 0
     if divider is not None:
         # The wall goes; the blocks come to rest on each other through the contacts across
         # (smooth joints, if before_bonds added the joint), seated under the locked-in stress.
@@ -436,8 +471,7 @@ def build_specimen(
     fw.set_angular_velocities(np.zeros(n))
 
     porosity = 1.0 - float(np.sum(np.pi * r_now * r_now)) / area
-    pp, pw = st.contact_counts(fw)
-    floating = float(np.mean(pp + pw < cfg.floating_min_contacts))
+    floating = _floating(fw, cfg)
     tensor = st.average_stress(fw, area)
     report("bonded", dict(bonds=bonds, porosity=porosity, floating_fraction=floating))
     if abs(porosity - cfg.porosity) > cfg.porosity_tolerance:
@@ -476,7 +510,7 @@ def build_specimen(
         seed=cfg.seed,
         seconds=time.perf_counter() - t0,
         genesis_friction=mu,
-        genesis_steps=g.steps + f.steps,
+        genesis_steps=g.steps + spent + f.steps,
         r_min=float(r_now.min()),
         r_max=float(r_now.max()),
         packing=cfg,
@@ -487,38 +521,59 @@ def build_specimen(
     )
 
 
-def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int) -> int:
-    """Grow discs with fewer than floating_min_contacts contacts (walls count) to reach their
-    nearest neighbours, settle, repeat until the floating fraction is at most the target.
-    Returns the number of rounds that grew discs (0: nothing to do)."""
+def _floating(world: World, cfg: PackingConfig) -> float:
+    """Fraction of the discs with fewer than floating_min_contacts contacts (walls and bonded
+    pairs count)."""
+    pp, pw = st.contact_counts(world)
+    return float(np.mean(pp + pw < cfg.floating_min_contacts))
+
+
+def _floaters(g: _Steer, cfg: PackingConfig) -> tuple[np.ndarray, np.ndarray]:
+    """The genesis world's floaters (fewer than floating_min_contacts touching contacts, walls
+    count) and their wall contacts; reported as a "floaters" stage."""
+    pp, pw = st.contact_counts(g.w, g.temporary)
+    floaters = np.flatnonzero(pp + pw < cfg.floating_min_contacts)
+    g.report(
+        "floaters", dict(fraction=floaters.size / len(g.w), porosity=g.porosity(), steps=g.steps)
+    )
+    return floaters, pw[floaters]
+
+
+def _floater_round(
+    g: _Steer, cfg: PackingConfig, floaters: np.ndarray, pw: np.ndarray, seat: bool, max_steps: int
+) -> None:
+    """Grow the floaters to reach their nearest neighbours (``seat``: seat them in their holes,
+    grow the rest), then settle."""
     w = g.w
+    need = np.maximum(cfg.floating_min_contacts - pw, 1)
+    pos = w.positions
+    if seat:
+        # Seat what can be seated in its hole (overlaps of the locked-in strain), grow the
+        # rest in place.
+        pos, r, seated = pk.cage_floaters(pos, w.radii, floaters, g.seat_strain, g.walls)
+        floaters, need = floaters[~seated], need[~seated]
+        w.set_positions(pos)
+    else:
+        r = w.radii
+    new = pk.floater_radii(pos, r, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap, g.across)
+    w.set_radii(new)
+    w.set_velocities(np.zeros((len(w), 2)))
+    g.settle(cfg.equilibrium_ratio, max_steps)
+
+
+def _eliminate_floaters(g: _Steer, cfg: PackingConfig, max_steps: int, seat: bool) -> int:
+    """Floater rounds until the floating fraction is at most the target. Returns the number
+    of rounds that grew discs (0: nothing to do)."""
     for rounds in range(30):
-        pp, pw = st.contact_counts(w, g.temporary)
-        have = pp + pw
-        floaters = np.flatnonzero(have < cfg.floating_min_contacts)
-        frac = floaters.size / len(w)
-        g.report("floaters", dict(fraction=frac, porosity=g.porosity(), steps=g.steps))
-        if frac <= cfg.floating_max_fraction:
+        floaters, pw = _floaters(g, cfg)
+        if floaters.size / len(g.w) <= cfg.floating_max_fraction:
             return rounds
-        need = np.maximum(cfg.floating_min_contacts - pw[floaters], 1)
-        pos = w.positions
-        if cfg.floater_elimination == "seat":
-            # Seat what can be seated in its hole (overlaps of the locked-in strain), grow the
-            # rest in place.
-            pos, r, seated = pk.cage_floaters(pos, w.radii, floaters, g.seat_strain, g.walls)
-            floaters, need = floaters[~seated], need[~seated]
-            w.set_positions(pos)
-        else:
-            r = w.radii
-        new = pk.floater_radii(pos, r, floaters, need, FLOATER_OVERLAP, g.blocks, g.r_cap, g.across)
-        w.set_radii(new)
-        w.set_velocities(np.zeros((len(w), 2)))
-        g.settle(cfg.equilibrium_ratio, max_steps)
+        _floater_round(g, cfg, floaters, pw, seat, max_steps)
     return rounds
 
 
 def _stress_and_floaters(
-    g: _Steer, aim: float, tol: float, emod: float | np.ndarray, max_steps: int
+    g: _Steer, aim: float, tol: float, emod: float | np.ndarray, max_steps: int, seat: bool
 ) -> None:
     """Install the locked-in stress and eliminate floaters, alternately (growing floaters adds
     stress, lowering the stress frees discs), until a stress installation leaves no floaters to
@@ -528,7 +583,7 @@ def _stress_and_floaters(
     in shear box genesis, 16 (opt-in) fewer. A packing that needs no more stops as early."""
     for _ in range(g.cfg.floater_rounds):
         g.install_stress(aim, tol, emod, max_steps)
-        if _eliminate_floaters(g, g.cfg, max_steps) == 0:
+        if _eliminate_floaters(g, g.cfg, max_steps, seat) == 0:
             break
     g.install_stress(aim, tol, emod, max_steps)
 

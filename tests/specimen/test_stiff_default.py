@@ -1,0 +1,68 @@
+"""The default genesis on stiff rock at a small locked-in stress (jointlab issue 3's packing
+checks): floaters are grown, and where growth leaves more than ``floating_max_fraction`` the
+floaters that remain are seated (``floater_elimination = "grow_then_seat"``, docs/specimen.md
+step 7).
+
+Granite defaults (E = 62 GPa, 0.1 MPa locked in: sigma0 / E = 1.6e-6), 1505 discs. Growth
+alone leaves 0.66% floaters in this box (measured: 10 of 1505 in the bonded specimen it made);
+one seating round in the genesis world brings that to 1 (0.066%). Each build takes ~20 s on
+two cores (293k steps, 1.5k of them for the fallback).
+"""
+
+import numpy as np
+import pytest
+
+from jointlab.specimen import MaterialConfig, PackingConfig, build_specimen
+from jointlab.specimen import stress as st
+
+SIGMA0 = 1e5
+
+
+def granite(threads):
+    side = 0.0252  # ~1500 discs of 0.25-0.415 mm at porosity 0.16
+    cfg = PackingConfig(
+        width=side,
+        height=side,
+        r_min="0.25 mm",
+        r_max="0.415 mm",
+        porosity=0.16,
+        isotropic_stress="0.1 MPa",
+        seed=1,
+    )
+    return build_specimen(cfg, MaterialConfig(), threads=threads)
+
+
+@pytest.fixture(scope="module")
+def spec():
+    return granite(2)
+
+
+def test_growth_alone_leaves_floaters_here(spec):
+    # The premise: the specimen growth made was given up for its floaters (the fallback's log
+    # entry carries the fraction it had), so this box tests the fallback, not growth.
+    assert spec.packing.floater_elimination == "grow_then_seat"
+    left = [info["floating_fraction"] for stage, info in spec.log if stage == "seating"]
+    assert len(left) == 1 and left[0] > spec.packing.floating_max_fraction
+
+
+def test_default_meets_the_packing_checks(spec):
+    # Issue 3: porosity within 0.005 of the target, floating fraction at most 0.1%, mean
+    # isotropic stress within 5% of 0.1 MPa. Seating moves a few floaters into their holes and
+    # grows none by more than 20%, so the porosity stays where growth left it (measured 0.16376
+    # before, 0.16375 after: a box ~40 discs across jams looser than 0.16, docs/specimen.md);
+    # the stress is installed again after seating (the genesis aims at 1% of it; measured
+    # 100.7 kPa).
+    assert spec.particles > 1450
+    assert abs(spec.porosity - 0.16) <= 0.005
+    pp, pw = st.contact_counts(spec.world)
+    assert np.mean(pp + pw < 3) == spec.floating_fraction <= 0.001
+    assert abs(spec.isotropic_stress_pa - SIGMA0) <= 0.05 * SIGMA0
+    assert spec.bonds > spec.particles
+
+
+def test_same_seed_same_specimen_on_one_thread(spec):
+    s1 = granite(1)
+    np.testing.assert_array_equal(s1.world.positions, spec.world.positions)
+    np.testing.assert_array_equal(s1.world.radii, spec.world.radii)
+    assert (s1.bonds, s1.genesis_steps) == (spec.bonds, spec.genesis_steps)
+    assert s1.world.state_checksum() == spec.world.state_checksum()
