@@ -77,8 +77,10 @@ def test_biaxial_peaks_rise_with_confinement(rect):
         peaks.append(stress.max())
         # The side servos held the confinement while the platens loaded up to the peak. The
         # servo is proportional (v = G error), so while the specimen widens at a steady rate v
-        # it trails by error = v / G = v k_sum dt / (alpha A): measured here 1.0% on average and
-        # 5.9% at worst (as cracking starts before the peak). Bounds: 2% mean, 8% worst. After
+        # it trails by error = v / G = v k_sum dt / (alpha A): measured here 0.9% on average and
+        # 3.6% at worst at 0.2 MPa (as cracking starts before the peak; 0.9% and 2.8% before the
+        # genesis' floater fallback, 1.0% and 5.9% when this was written). Bounds: 2% mean, 8%
+        # worst. After
         # the peak a failing specimen dilates in bursts the servo chases; not judged there.
         before_peak = slice(0, int(np.argmax(stress)) + 1)
         error = np.abs(run.array("confining_stress_measured_pa")[before_peak] / s3 - 1)

@@ -95,7 +95,8 @@ def test_modulus_scales_with_the_effective_modulus(spec):
         s2,
         config(material=material(**strong, emod=2e9, pb_emod=2e9), stop=stop, loading=loading2),
     )
-    # Measured 2.0005.
+    # Measured 2.0000 (2.0007 on the specimen growth alone made, before the genesis seated the
+    # 1.2% floaters it left: docs/specimen.md step 7).
     assert e2["young_modulus_pa"] / e1["young_modulus_pa"] == pytest.approx(2.0, rel=1e-3)
 
 
@@ -113,8 +114,9 @@ def test_poisson_rises_with_the_stiffness_ratio(spec):
 
 
 def test_strength_grows_with_bond_strength(spec):
-    # Doubling tensile strength and cohesion: measured x1.84 (the peak is set by bond failures,
-    # so it scales almost with the strengths; friction on broken contacts does not).
+    # Doubling tensile strength and cohesion: measured x1.87 (x1.84 before the floater fallback;
+    # the peak is set by bond failures, so it scales almost with the strengths; friction on
+    # broken contacts does not).
     weak, _ = ucs(spec)
     s2 = build(material_kw=dict(pb_ten=8e6, pb_coh=8e6))
     strong, _ = ucs(s2, config(material=material(pb_ten=8e6, pb_coh=8e6)))
@@ -123,8 +125,9 @@ def test_strength_grows_with_bond_strength(spec):
 
 def test_rate_and_timestep_sensitivity(spec):
     """Halving the loading rate or the time step must not change UCS much: measured on this
-    specimen, -0.43% and +0.11% (at I ~ 1e-5 the test is quasi-static; what is left is which
-    bond happens to break first in a small brittle specimen). Bound: 2%."""
+    specimen, -0.75% and +0.02% (-0.43% and +0.11% before the floater fallback; at I ~ 1e-5
+    the test is quasi-static; what is left is which bond happens to break first in a small
+    brittle specimen). Bound: 2%."""
     base, _ = ucs(spec)
     slow, _ = ucs(spec, loading={"strain_rate": 0.5, "sample_every": 200})
     half = copy(spec)
