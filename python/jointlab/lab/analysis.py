@@ -8,6 +8,7 @@ nu = -eps_lateral / eps_axial.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -66,6 +67,12 @@ def poisson_at_strain(axial_strain, lateral_strain, at_axial: float) -> float:
     order = np.argsort(ea, kind="stable")
     lat = float(np.interp(at_axial, ea[order], el[order]))
     return -lat / at_axial
+
+
+class StopRule(Protocol):
+    """What a platen loop asks after each sample: why to stop now, or None to go on."""
+
+    def reason(self, strain: float, stress: float, peak_stress: float) -> str | None: ...
 
 
 @dataclass(frozen=True)

@@ -5,10 +5,13 @@ frictionless platens; the tensile strength is sigma_t = 2 F / (pi D t) at the pe
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
+import numpy as np
 from pydantic import Field, model_validator
 
-from jointlab.lab.analysis import peak
+from jointlab.engine import World
+from jointlab.lab.analysis import PostPeakStop, peak
 from jointlab.lab.common import (
     LoadingConfig,
     StopConfig,
@@ -27,6 +30,13 @@ from jointlab.specimen import MaterialConfig, PackingConfig, Specimen
 class BrazilianStop(StopConfig):
     # The platens' closure over the diameter stands in for the axial strain here.
     max_strain: float = Field(default=0.05, gt=0)
+    # A stress drop ends the test only once a crack lies in the middle of the loaded diameter,
+    # |y - y_centre| <= split_zone x the disc's radius: a valid Brazilian failure is a split
+    # that starts near the centre (ISRM 1978), while the discs under a flat platen can crush
+    # first (cracks within ~0.15 R of the platen), the force falling and rising again.
+    # require_split = false: any drop ends it (the rule before).
+    require_split: bool = True
+    split_zone: float = Field(default=0.5, gt=0, le=1)
 
 
 class BrazilianConfig(Strict):
@@ -58,6 +68,24 @@ def place_platens(specimen: Specimen) -> tuple[int, int]:
     return top, bottom
 
 
+@dataclass
+class SplitStop:
+    """``rule``'s stop, except that a stress drop counts only once the world has a crack within
+    ``half_band`` of ``y_centre`` (a split through the middle, not a crush under a platen)."""
+
+    rule: PostPeakStop
+    world: World
+    y_centre: float
+    half_band: float
+
+    def reason(self, strain: float, stress: float, peak_stress: float) -> str | None:
+        why = self.rule.reason(strain, stress, peak_stress)
+        if why is None or strain >= self.rule.max_strain:
+            return why
+        y = self.world.cracks()["y"]
+        return why if np.any(np.abs(y - self.y_centre) <= self.half_band) else None
+
+
 def squeeze(cfg: BrazilianConfig, specimen: Specimen, progress: bool | None = None) -> PlatenRun:
     top, bottom = place_platens(specimen)
     d = specimen.diameter
@@ -67,6 +95,10 @@ def squeeze(cfg: BrazilianConfig, specimen: Specimen, progress: bool | None = No
     seat_platens(
         specimen.world, top=top, bottom=bottom, area=d, stress=cfg.loading.seating_stress, vmax=v
     )
+    stop = cfg.stop.rule()
+    if cfg.stop.require_split:
+        # The disc is centred at (D / 2, D / 2) (PackingConfig).
+        stop = SplitStop(stop, specimen.world, d / 2, cfg.stop.split_zone * d / 2)
     bar, update = progress_callback("Brazilian closure / D", cfg.stop.max_strain, progress)
     with bar:
         return drive_platens(
@@ -76,7 +108,7 @@ def squeeze(cfg: BrazilianConfig, specimen: Specimen, progress: bool | None = No
             velocity=v,
             length0=d,
             stress_per_force=2.0 / (math.pi * d),  # sigma_t = 2 F / (pi D t), t = 1 m
-            stop=cfg.stop.rule(),
+            stop=stop,
             sample_every=cfg.loading.sample_every,
             max_steps=cfg.loading.max_steps,
             progress=update,

@@ -18,7 +18,7 @@ import numpy as np
 
 from jointlab.engine import World
 from jointlab.errors import JointlabError
-from jointlab.lab.analysis import PostPeakStop
+from jointlab.lab.analysis import StopRule
 
 
 @dataclass
@@ -102,7 +102,7 @@ def drive_platens(
     velocity: float,
     length0: float,
     stress_per_force: float,
-    stop: PostPeakStop,
+    stop: StopRule,
     sample_every: int,
     max_steps: int,
     lateral: Callable[[World], float] | None = None,
