@@ -55,9 +55,9 @@ def test_split_zone_out_of_range_names_the_field():
 
 @pytest.fixture(scope="module")
 def gypsum():
-    """The paper 000 gypsum disc of the example (1109 discs, ~20 s), without its [stop]."""
+    """The paper 000 gypsum disc of the example (1109 discs, ~20 s), with the default stop."""
     cfg = tomllib.loads(EXAMPLE.read_text())
-    cfg.pop("stop")
+    cfg.pop("stop", None)
     cfg["threads"] = 2
     c = BrazilianConfig(**cfg)
     return c, build_specimen(c.specimen, c.material, threads=c.threads)

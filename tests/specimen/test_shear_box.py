@@ -232,8 +232,9 @@ def test_the_blocks_meet_at_a_few_points_with_a_gap_between(built):
     # Two packings made against a plane meet only where a disc of one happens to face a disc
     # of the other; elsewhere their surfaces, arcs of their discs, leave a gap of the order
     # of a disc radius. The cut specimen's blocks were one packing: contacts across about
-    # every disc diameter. Measured: 1 contact (42 per m) and a 0.24 mm mean gap against 41
-    # (1708 per m) and 0.14 mm. The lab's normal load closes the shear box's gap (seating,
+    # every disc diameter. Measured: 1 contact (42 per m) and a 0.24 mm mean gap against 43
+    # (1792 per m; 41 before the genesis seated the 2.9% floaters growth left in the cut
+    # packing) and 0.14 mm. The lab's normal load closes the shear box's gap (seating,
     # above: ~1300-1400 contacts per m at 1 MPa).
     sb, cut = built["planar"].summary(), built["cut"].summary()
     assert sb["joint_contacts_per_m"] < 0.25 * cut["joint_contacts_per_m"]
