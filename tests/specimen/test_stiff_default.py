@@ -11,25 +11,15 @@ two cores (293k steps, 1.5k of them for the fallback).
 
 import numpy as np
 import pytest
+from granite_boxes import granite_box
 
-from jointlab.specimen import MaterialConfig, PackingConfig, build_specimen
 from jointlab.specimen import stress as st
 
 SIGMA0 = 1e5
 
 
 def granite(threads):
-    side = 0.0252  # ~1500 discs of 0.25-0.415 mm at porosity 0.16
-    cfg = PackingConfig(
-        width=side,
-        height=side,
-        r_min="0.25 mm",
-        r_max="0.415 mm",
-        porosity=0.16,
-        isotropic_stress="0.1 MPa",
-        seed=1,
-    )
-    return build_specimen(cfg, MaterialConfig(), threads=threads)
+    return granite_box(0.0252, threads)  # ~1500 discs of 0.25-0.415 mm at porosity 0.16
 
 
 @pytest.fixture(scope="module")

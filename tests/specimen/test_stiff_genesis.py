@@ -11,9 +11,10 @@ import math
 
 import numpy as np
 import pytest
+from granite_boxes import granite_box
 from pydantic import ValidationError
 
-from jointlab.specimen import MaterialConfig, PackingConfig, build_specimen
+from jointlab.specimen import PackingConfig
 from jointlab.specimen import packing as pk
 from jointlab.specimen import stress as st
 
@@ -53,19 +54,8 @@ def test_floater_too_small_for_its_hole_is_left_to_grow():
 
 
 def stiff(threads):
-    side = 0.0356  # 3000 discs of 0.25-0.415 mm at porosity 0.16
-    cfg = PackingConfig(
-        width=side,
-        height=side,
-        r_min="0.25 mm",
-        r_max="0.415 mm",
-        porosity=0.16,
-        isotropic_stress="0.1 MPa",
-        seed=1,
-        floater_elimination="seat",
-        stress_steering="learned",
-    )
-    return build_specimen(cfg, MaterialConfig(), threads=threads)
+    # 3000 discs of 0.25-0.415 mm at porosity 0.16
+    return granite_box(0.0356, threads, floater_elimination="seat", stress_steering="learned")
 
 
 @pytest.fixture(scope="module")
