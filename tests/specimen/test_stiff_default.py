@@ -9,11 +9,8 @@ one seating round in the genesis world brings that to 1 (0.066%). Each build tak
 two cores (293k steps, 1.5k of them for the fallback).
 """
 
-import numpy as np
 import pytest
-from granite_boxes import granite_box
-
-from jointlab.specimen import stress as st
+from granite_boxes import assert_packing_checks, assert_same_specimen, granite_box
 
 SIGMA0 = 1e5
 
@@ -43,16 +40,10 @@ def test_default_meets_the_packing_checks(spec):
     # the stress is installed again after seating (the genesis aims at 1% of it; measured
     # 100.7 kPa).
     assert spec.particles > 1450
-    assert abs(spec.porosity - 0.16) <= 0.005
-    pp, pw = st.contact_counts(spec.world)
-    assert np.mean(pp + pw < 3) == spec.floating_fraction <= 0.001
-    assert abs(spec.isotropic_stress_pa - SIGMA0) <= 0.05 * SIGMA0
-    assert spec.bonds > spec.particles
+    assert_packing_checks(spec, SIGMA0)
 
 
 def test_same_seed_same_specimen_on_one_thread(spec):
     s1 = granite(1)
-    np.testing.assert_array_equal(s1.world.positions, spec.world.positions)
-    np.testing.assert_array_equal(s1.world.radii, spec.world.radii)
-    assert (s1.bonds, s1.genesis_steps) == (spec.bonds, spec.genesis_steps)
+    assert_same_specimen(s1, spec)
     assert s1.world.state_checksum() == spec.world.state_checksum()

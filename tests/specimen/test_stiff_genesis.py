@@ -11,12 +11,11 @@ import math
 
 import numpy as np
 import pytest
-from granite_boxes import granite_box
+from granite_boxes import assert_packing_checks, assert_same_specimen, granite_box
 from pydantic import ValidationError
 
 from jointlab.specimen import PackingConfig
 from jointlab.specimen import packing as pk
-from jointlab.specimen import stress as st
 
 
 def test_floater_seated_in_an_equilateral_hole():
@@ -68,22 +67,15 @@ def test_stiff_specimen_meets_the_packing_checks(spec):
     # isotropic stress within 5% of 0.1 MPa. (Seated floaters fill their holes only: a box of
     # ~1000-1500 discs stays near its jamming porosity, 0.167-0.168, docs/specimen.md.)
     assert spec.particles > 2900
-    assert abs(spec.porosity - 0.16) <= 0.005
-    pp, pw = st.contact_counts(spec.world)
-    assert np.mean(pp + pw < 3) == spec.floating_fraction <= 0.001
-    assert abs(spec.isotropic_stress_pa - 1e5) <= 0.05 * 1e5
+    assert_packing_checks(spec)
     # Every seated floater kept its radius within the 20% growth a round allows, so the radii
     # stay near their range (the per-band area scaling moves them by O(1/sqrt(N)) only).
     r = spec.world.radii
     assert r.min() >= 0.25e-3 * 0.98 and r.max() <= 0.415e-3 * 1.2 * 1.2
-    assert spec.bonds > spec.particles
 
 
 def test_stiff_specimen_same_on_two_threads(spec):
-    s2 = stiff(2)
-    np.testing.assert_array_equal(s2.world.positions, spec.world.positions)
-    np.testing.assert_array_equal(s2.world.radii, spec.world.radii)
-    assert (s2.bonds, s2.genesis_steps) == (spec.bonds, spec.genesis_steps)
+    assert_same_specimen(stiff(2), spec)
 
 
 @pytest.mark.parametrize("field", ["floater_elimination", "stress_steering"])
