@@ -69,13 +69,13 @@ fn damp(f: f64, v: f64, alpha: f64) -> f64 {
     }
 }
 
-/// What the gather of a particle's contact forces starts from: its applied load and its
-/// weight.
+/// What the gather of a particle's contact forces starts from: its applied load (read only
+/// when some particle has one) and its weight.
 #[inline(always)]
-fn body_force(sp: &StepParams, m: f64, applied: [f64; 3]) -> [f64; 3] {
+fn body_force(sp: &StepParams, m: f64, applied: impl FnOnce() -> [f64; 3]) -> [f64; 3] {
     let mut base = [0.0; 3];
     if sp.applied {
-        base = applied;
+        base = applied();
     }
     if sp.gravity != [0.0, 0.0] {
         base[0] += m * sp.gravity[0];
@@ -96,7 +96,7 @@ pub fn store_resultants(
 ) {
     let gather = adj.gather(pp, pw);
     for i in 0..p.len() {
-        let base = body_force(&sp, p.m[i], [p.ax[i], p.ay[i], p.am[i]]);
+        let base = body_force(&sp, p.m[i], || [p.ax[i], p.ay[i], p.am[i]]);
         [p.fx[i], p.fy[i], p.moment[i]] = gather.sum(i, base);
     }
 }
@@ -174,7 +174,7 @@ impl<'a> Rows<'a> {
         let mut finite = true;
         for k in from..n {
             let base = if BODY {
-                body_force(&sp, m[k], [ax[k], ay[k], am[k]])
+                body_force(&sp, m[k], || [ax[k], ay[k], am[k]])
             } else {
                 [0.0; 3]
             };
