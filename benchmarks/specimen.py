@@ -7,13 +7,14 @@ seconds, porosity, floating_fraction, isotropic_stress_pa, bonds, genesis_steps,
 cpu_seconds.
 
     python benchmarks/specimen.py --particles 10000 50000 --threads 2
-    python benchmarks/specimen.py --particles 50000 --threads 2 --stiff   # seat + learned
-    python benchmarks/specimen.py --particles 10000 --threads 2 --grow    # growth only
+    python benchmarks/specimen.py --particles 10000 --threads 2 --floaters grow_then_seat
+    python benchmarks/specimen.py --particles 10000 --threads 2 --floaters grow
 
-The default genesis grows floaters and seats the ones growth leaves (``floater_elimination =
-"grow_then_seat"``). ``--stiff`` turns on the opt-in genesis for stiff rock at a small locked-in
-stress (``floater_elimination = "seat"``, ``stress_steering = "learned"``); ``--grow`` growth
-only (``floater_elimination = "grow"``, the default before the fallback); docs/specimen.md.
+The default genesis (``floater_elimination = "auto"``) seats floaters from the first round with
+learned stress steps in this stiff rock (sigma0 / E = 1.6e-6), falling back to growth where that
+misses the porosity; ``--floaters`` and ``--steering`` name a method instead
+(``grow_then_seat``: growth, then seating where growth leaves floaters, the default before
+"auto"; ``grow``: growth only); docs/specimen.md.
 """
 
 from __future__ import annotations
@@ -38,14 +39,12 @@ def main() -> None:
     ap.add_argument("--particles", type=int, nargs="+", default=[10000])
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--seed", type=int, default=1)
-    how = ap.add_mutually_exclusive_group()
-    how.add_argument("--stiff", action="store_true", help="seat floaters, learned stress steps")
-    how.add_argument("--grow", action="store_true", help="grow floaters only, no seating")
+    ap.add_argument(
+        "--floaters", choices=["auto", "grow_then_seat", "grow", "seat"], default="auto"
+    )
+    ap.add_argument("--steering", choices=["auto", "affine", "learned"], default="auto")
     a = ap.parse_args()
-    if a.stiff:
-        opts = dict(floater_elimination="seat", stress_steering="learned")
-    else:
-        opts = dict(floater_elimination="grow") if a.grow else {}
+    opts = dict(floater_elimination=a.floaters, stress_steering=a.steering)
     for n in a.particles:
         side = side_for(n)
         cfg = PackingConfig(
@@ -69,8 +68,7 @@ def main() -> None:
             isotropic_stress_pa=s.isotropic_stress_pa,
             genesis_steps=s.genesis_steps,
             threads=a.threads,
-            floater_elimination=s.packing.floater_elimination,
-            stiff=a.stiff,
+            floater_method=s.floater_method,
             # All threads' CPU time: unlike the wall clock it does not count time stopped.
             cpu_seconds=round(cpu, 1),
         )

@@ -1,10 +1,11 @@
-"""Opt-in genesis for a stiff rock at a small locked-in stress (jointlab issue 3, "a 50k-particle
-specimen builds in minutes"): floaters seated in their holes (``floater_elimination = "seat"``)
-and learned stress steps (``stress_steering = "learned"``), docs/specimen.md.
+"""The default genesis for a stiff rock at a small locked-in stress (jointlab issue 3, "a
+50k-particle specimen builds in minutes"): floaters seated in their holes from the first round
+(``floater_elimination = "seat"``) with learned stress steps (``stress_steering = "learned"``),
+which the default ``"auto"`` picks below sigma0 / E = 1e-5 (docs/specimen.md).
 
-The seating geometry is checked against a hand-derived case; the genesis on ~1500 discs of the
+The seating geometry is checked against a hand-derived case; the genesis on 3000 discs of the
 granite defaults (E = 62 GPa, 0.1 MPa locked in: sigma0 / E = 1.6e-6) against issue 3's packing
-checks. That specimen (3000 discs) takes ~13 s on one core.
+checks. That specimen takes ~13 s on one core.
 """
 
 import math
@@ -14,8 +15,10 @@ import pytest
 from granite_boxes import assert_packing_checks, assert_same_specimen, granite_box
 from pydantic import ValidationError
 
-from jointlab.specimen import PackingConfig
+from jointlab.specimen import MaterialConfig, PackingConfig
 from jointlab.specimen import packing as pk
+from jointlab.specimen.divider import Divider
+from jointlab.specimen.genesis import _attempts
 
 
 def test_floater_seated_in_an_equilateral_hole():
@@ -52,13 +55,14 @@ def test_floater_too_small_for_its_hole_is_left_to_grow():
     assert seated.tolist() == [False] and new_r[3] == r0
 
 
-def stiff(threads):
+def stiff(threads, **packing):
     # 3000 discs of 0.25-0.415 mm at porosity 0.16
-    return granite_box(0.0356, threads, floater_elimination="seat", stress_steering="learned")
+    return granite_box(0.0356, threads, **packing)
 
 
 @pytest.fixture(scope="module")
 def spec():
+    # The default: "auto" resolves to seating with learned stress steps here.
     return stiff(1)
 
 
@@ -74,11 +78,46 @@ def test_stiff_specimen_meets_the_packing_checks(spec):
     assert r.min() >= 0.25e-3 * 0.98 and r.max() <= 0.415e-3 * 1.2 * 1.2
 
 
-def test_stiff_specimen_same_on_two_threads(spec):
-    assert_same_specimen(stiff(2), spec)
+def test_stiff_specimen_same_on_two_threads_and_named_explicitly(spec):
+    # The default took the seat-first path and kept it (no attempt given up: the steps are
+    # the explicit method's, and the same on two threads).
+    assert spec.packing.floater_elimination == "auto"
+    assert spec.floater_method == "seat, learned stress steps"
+    assert "seat_first_given_up" not in [stage for stage, _ in spec.log]
+    assert_same_specimen(stiff(2, floater_elimination="seat", stress_steering="learned"), spec)
 
 
 @pytest.mark.parametrize("field", ["floater_elimination", "stress_steering"])
 def test_unknown_method_names_the_field(field):
     with pytest.raises(ValidationError, match=field):
         PackingConfig(width=0.01, height=0.01, r_min=1e-4, r_max=2e-4, **{field: "fast"})
+
+
+def _methods(material, divider=None, **packing):
+    cfg = PackingConfig(width=0.02, height=0.02, r_min="0.25 mm", r_max="0.415 mm", **packing)
+    return [(c.floater_elimination, c.stress_steering) for c in _attempts(cfg, material, divider)]
+
+
+def test_auto_seats_first_only_for_stiff_rock_at_a_small_stress():
+    granite = MaterialConfig()  # E = 62 GPa
+    seat_first = [("seat", "learned"), ("grow_then_seat", "affine")]
+    # 0.1 MPa / 62 GPa = 1.6e-6 and 0.6 MPa / 62 GPa = 9.7e-6: below the 1e-5 threshold.
+    assert _methods(granite, isotropic_stress="0.1 MPa") == seat_first
+    assert _methods(granite, isotropic_stress="0.6 MPa") == seat_first
+    # 0.63 MPa / 62 GPa = 1.02e-5, the examples' 4e-5 (gypsum, 0.04 MPa / 1 GPa) and no
+    # locked-in stress at all: growth with the seating fallback, as before "auto".
+    grow = [("grow_then_seat", "affine")]
+    assert _methods(granite, isotropic_stress="0.63 MPa") == grow
+    assert _methods(MaterialConfig(emod="1 GPa"), isotropic_stress="0.04 MPa") == grow
+    assert _methods(granite) == grow
+    # Shear box genesis (a divider) grows only: seating knows the container's walls.
+    divider = Divider(np.array([[0.0, 0.01], [0.02, 0.01]]), (2.5e-4, 4.15e-4), (2.5e-4, 4.15e-4))
+    assert _methods(granite, divider, isotropic_stress="0.1 MPa") == grow
+    # A method named is kept, and so is a named stress steering.
+    assert _methods(granite, isotropic_stress="0.1 MPa", floater_elimination="grow") == [
+        ("grow", "affine")
+    ]
+    assert _methods(granite, isotropic_stress="0.1 MPa", stress_steering="affine") == [
+        ("seat", "affine"),
+        ("grow_then_seat", "affine"),
+    ]

@@ -80,10 +80,14 @@ class PackingConfig(BaseModel):
     # "grow_then_seat": grow, and only if the specimen then has more floaters than
     # floating_max_fraction (stiff rock), seat the rest and make it again; a specimen that met
     # the target by growth is the one "grow" makes, bit for bit. Shear box genesis grows only.
-    floater_elimination: Literal["grow_then_seat", "grow", "seat"] = "grow_then_seat"
+    # "auto": "seat" with learned stress steps for stiff rock at a small locked-in stress
+    # (sigma0 / E < 1e-5, single packings), where growth cannot meet the floater target;
+    # "grow_then_seat" where that misses the porosity (small boxes) and everywhere else.
+    floater_elimination: Literal["auto", "grow_then_seat", "grow", "seat"] = "auto"
     # Stress installation steps: "affine" (the contacts' stiffness as if nothing moved; they
-    # undershoot by ~0.3) or "learned" (divided by the response the last step met).
-    stress_steering: Literal["affine", "learned"] = "affine"
+    # undershoot by ~0.3) or "learned" (divided by the response the last step met); "auto":
+    # learned where "auto" seats floaters from the start, affine elsewhere.
+    stress_steering: Literal["auto", "affine", "learned"] = "auto"
     # Locked-in isotropic stress (Pa, compression positive); 0 skips installation.
     isotropic_stress: Stress = Field(default=0.0, ge=0.0)
     isotropic_stress_tolerance: float = Field(default=0.02, gt=0.0, lt=0.5)

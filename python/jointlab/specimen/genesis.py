@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -48,6 +48,14 @@ FLOATER_MAX_RANGE = 1.2
 SEAT_VMAX_DIAMETERS = 50.0
 # New contacts of a grown floater overlap by this fraction of its radius, so they carry force.
 FLOATER_OVERLAP = 1e-4
+
+# The default floater elimination ("auto") seats floaters from the first round, with learned
+# stress steps, in a single packing whose locked-in strain sigma0 / E is below this: there
+# growth cannot meet the floater target (granite at 0.1 MPa, 1.6e-6: 0.28-0.66% floaters left
+# after four rounds) and only pays for the seating that follows it (350k steps at 3k discs
+# against 74k seating from the start); every example and calibrated specimen has 4e-5 to 1e-4
+# and keeps growth, bit for bit.
+SEAT_FIRST_STRAIN = 1e-5
 
 # Learned stress steps (``stress_steering = "learned"``): aim at this fraction of the gap,
 # dividing the affine step by the last measured response, by at most STEER_MAX_GAIN.
@@ -94,6 +102,8 @@ class Specimen:
     material: MaterialConfig
     log: list[tuple[str, dict]] = field(default_factory=list)
     divider: Divider | None = None
+    # The floater elimination and stress steering the genesis used ("auto" resolved).
+    floater_method: str = ""
     # Shear box genesis with blocks of their own materials: (lower, upper).
     block_materials: tuple[MaterialConfig, MaterialConfig] | None = None
 
@@ -110,7 +120,25 @@ class Specimen:
             seconds=self.seconds,
             genesis_friction=self.genesis_friction,
             genesis_steps=self.genesis_steps,
+            floater_method=self.floater_method,
         )
+
+
+class PorosityMissed(JointlabError):
+    """The genesis ended off the porosity target (the default's seat-first attempt starts
+    again with growth when it gets this); ``earlier`` is what the attempt spent."""
+
+    def __init__(self, message: str, earlier: _Earlier):
+        super().__init__(message)
+        self.earlier = earlier
+
+
+@dataclass
+class _Earlier:
+    """What a given-up attempt left: its log and its steps (they count in genesis_steps)."""
+
+    log: list[tuple[str, dict]]
+    steps: int
 
 
 class _Steer:
@@ -273,17 +301,93 @@ def build_specimen(
     its block's r_max; ``seat``: the top wall's servo seats the upper block under the locked-in
     stress once the divider has gone.
 
-    The default ``floater_elimination = "grow_then_seat"``: a single packing (no divider) whose
-    bonded specimen the growth left with more floaters than ``floating_max_fraction`` has its
-    floaters seated in the genesis world and its test world made again (``before_bonds`` is
-    then called on the new one too); a specimen that met the target by growth is the one
-    ``"grow"`` makes, bit for bit.
+    The default ``floater_elimination = "auto"``: in a single packing of stiff rock at a small
+    locked-in stress (sigma0 / E below SEAT_FIRST_STRAIN) floaters are seated from the first
+    round with learned stress steps (``"seat"``, ``stress_steering = "learned"``, the same
+    specimen bit for bit), and where that misses the porosity target (a box of less than ~3k
+    discs stays near its jamming porosity) the genesis starts again as ``"grow_then_seat"``;
+    everywhere else it is ``"grow_then_seat"``, bit for bit (the tests and examples all are).
+    ``"grow_then_seat"``: a single packing (no divider) whose bonded specimen the growth left
+    with more floaters than ``floating_max_fraction`` has its floaters seated in the genesis
+    world and its test world made again; a specimen that met the target by growth is the one
+    ``"grow"`` makes, bit for bit. ``before_bonds`` is called on every test world made, the
+    ones given up too.
 
     Raises :class:`JointlabError` when the porosity target cannot be reached at the requested
     locked-in stress (the message gives the porosity reached and what to change). The result
     is bitwise the same for the same configs whatever ``threads`` is.
     """
     t0 = time.perf_counter()
+    kw = dict(
+        threads=threads,
+        progress=progress,
+        bonded=bonded,
+        divider=divider,
+        before_bonds=before_bonds,
+        after_bonds=after_bonds,
+        block_materials=block_materials,
+        floaters_across=floaters_across,
+        seat=seat,
+    )
+    earlier = None
+    attempts = _attempts(packing, material, divider)
+    for k, cfg in enumerate(attempts):
+        try:
+            spec = _build(cfg, material, t0=t0, earlier=earlier, **kw)
+        except PorosityMissed as e:
+            if k == len(attempts) - 1:
+                raise
+            earlier = e.earlier
+            info = dict(reason=str(e), steps=earlier.steps)
+            earlier.log.append(("seat_first_given_up", info))
+            if progress is not None:
+                progress("seat_first_given_up", info)
+        else:
+            return replace(spec, packing=packing)
+    raise AssertionError("unreachable: the last attempt returns or raises")
+
+
+def _attempts(
+    packing: PackingConfig, material: MaterialConfig, divider: Divider | None
+) -> list[PackingConfig]:
+    """The genesis configs to try in order, "auto" resolved (see build_specimen): seating from
+    the start with learned stress steps, then growth with the seating fallback, for a single
+    packing of stiff rock at a small locked-in stress; else the one method asked."""
+    steering = packing.stress_steering
+    own = packing.floater_elimination
+    out = []
+    if own == "auto":
+        own = "grow_then_seat"
+        stiff = packing.isotropic_stress / material.emod < SEAT_FIRST_STRAIN
+        if divider is None and packing.isotropic_stress > 0 and stiff:
+            learned = "learned" if steering == "auto" else steering
+            out.append(
+                packing.model_copy(update=dict(floater_elimination="seat", stress_steering=learned))
+            )
+    plain = "affine" if steering == "auto" else steering
+    out.append(packing.model_copy(update=dict(floater_elimination=own, stress_steering=plain)))
+    return out
+
+
+def _build(
+    packing: PackingConfig,
+    material: MaterialConfig,
+    *,
+    t0: float,
+    threads: int,
+    progress: Progress | None,
+    bonded: bool,
+    divider: Divider | None,
+    before_bonds: Hook | None,
+    after_bonds: Hook | None,
+    block_materials: tuple[MaterialConfig, MaterialConfig] | None,
+    floaters_across: bool,
+    seat: bool,
+    earlier: _Earlier | None = None,
+) -> Specimen:
+    """build_specimen with "auto" resolved: ``packing`` names its floater elimination and
+    stress steering. ``earlier``: a given-up attempt, whose log and steps this one carries
+    on. Raises PorosityMissed off the porosity target, before any hook but ``before_bonds``."""
     cfg = packing
     if divider is not None and cfg.floater_elimination == "seat":
         # Seating looks for holes among the discs and the container's walls, not the divider:
@@ -293,7 +397,7 @@ def build_specimen(
             'grows its floaters ("grow", or the default, which grows only there; or [joint] '
             "floaters_across_divider)"
         )
-    log: list[tuple[str, dict]] = []
+    log: list[tuple[str, dict]] = [] if earlier is None else earlier.log
 
     def report(stage: str, info: dict) -> None:
         log.append((stage, info))
@@ -441,7 +545,7 @@ def build_specimen(
     # only, kept 2-4 seated discs of 1500 flickering round after round at overlaps of
     # sigma0 / E ~ 1e-6 r, which the bond gap covers. A specimen that met the target by growth
     # is the one "grow" makes, bit for bit.
-    spent = 0
+    spent = 0 if earlier is None else earlier.steps
     fallback = cfg.floater_elimination == "grow_then_seat" and divider is None
     for _ in range(cfg.floater_rounds if fallback else 0):
         left = _floating(fw, cfg)
@@ -456,6 +560,22 @@ def build_specimen(
         spent += f.steps
         fw, f, wall_ids, temporary_ids, bonds = test_world()
     r_now = fw.radii
+    # The porosity is final here (nothing below scales a radius): checked before the hooks.
+    porosity = 1.0 - float(np.sum(np.pi * r_now * r_now)) / area
+    if abs(porosity - cfg.porosity) > cfg.porosity_tolerance:
+        side = "below" if porosity < cfg.porosity else "above"
+        hint = (
+            "a frictionless packing at this stress is no denser: ask for a higher porosity, "
+            "a wider radius range, or more discs across (walls loosen the packing near them)"
+            if side == "above"
+            else "the packing jammed denser than asked: raise genesis_friction (a frictional "
+            "genesis jams looser) or ask for a lower porosity"
+        )
+        raise PorosityMissed(
+            f"porosity: reached {porosity:.4f}, {side} the target {cfg.porosity} by more than "
+            f"porosity_tolerance = {cfg.porosity_tolerance} ({hint})",
+            _Earlier(log, g.steps + spent + f.steps),
+        )
     if divider is not None:
         # The wall goes; the blocks come to rest on each other through the contacts across
         # (smooth joints, if before_bonds added the joint), seated under the locked-in stress.
@@ -470,23 +590,9 @@ def build_specimen(
     fw.set_velocities(np.zeros((n, 2)))
     fw.set_angular_velocities(np.zeros(n))
 
-    porosity = 1.0 - float(np.sum(np.pi * r_now * r_now)) / area
     floating = _floating(fw, cfg)
     tensor = st.average_stress(fw, area)
     report("bonded", dict(bonds=bonds, porosity=porosity, floating_fraction=floating))
-    if abs(porosity - cfg.porosity) > cfg.porosity_tolerance:
-        side = "below" if porosity < cfg.porosity else "above"
-        hint = (
-            "a frictionless packing at this stress is no denser: ask for a higher porosity, "
-            "a wider radius range, or more discs across (walls loosen the packing near them)"
-            if side == "above"
-            else "the packing jammed denser than asked: raise genesis_friction (a frictional "
-            "genesis jams looser) or ask for a lower porosity"
-        )
-        raise JointlabError(
-            f"porosity: reached {porosity:.4f}, {side} the target {cfg.porosity} by more than "
-            f"porosity_tolerance = {cfg.porosity_tolerance} ({hint})"
-        )
     if cfg.shape == "rectangle":
         names = ("bottom", "right", "top", "left")
         walls: dict[str, int | list[int]] = dict(zip(names, wall_ids, strict=True))
@@ -518,6 +624,7 @@ def build_specimen(
         log=log,
         divider=divider,
         block_materials=block_materials,
+        floater_method=f"{cfg.floater_elimination}, {cfg.stress_steering} stress steps",
     )
 
 
