@@ -2,9 +2,10 @@
 
 Builds a bonded square specimen of about N discs (radii uniform in 0.25-0.415 mm, ratio 1.66 as
 in Potyondy & Cundall 2004, porosity 0.16, locked-in isotropic stress 0.1 MPa, the P&C granite
-micro-parameters of MaterialConfig's defaults) and prints one JSON line per size: particles,
-seconds, porosity, floating_fraction, isotropic_stress_pa, bonds, genesis_steps, threads,
-cpu_seconds.
+micro-parameters of MaterialConfig's defaults; ``--emod`` and ``--stress`` for other rock, e.g.
+``--emod "1 GPa" --stress "0.05 MPa"`` for paper 000's gypsum) and prints one JSON line per
+size: particles, seconds, porosity, floating_fraction, isotropic_stress_pa, bonds,
+genesis_steps, threads, cpu_seconds.
 
     python benchmarks/specimen.py --particles 10000 50000 --threads 2
     python benchmarks/specimen.py --particles 10000 --threads 2 --floaters grow_then_seat
@@ -43,6 +44,8 @@ def main() -> None:
         "--floaters", choices=["auto", "grow_then_seat", "grow", "seat"], default="auto"
     )
     ap.add_argument("--steering", choices=["auto", "affine", "learned"], default="auto")
+    ap.add_argument("--emod", default="62 GPa", help="rock modulus (emod and pb_emod)")
+    ap.add_argument("--stress", default="0.1 MPa", help="locked-in isotropic stress")
     a = ap.parse_args()
     opts = dict(floater_elimination=a.floaters, stress_steering=a.steering)
     for n in a.particles:
@@ -53,12 +56,13 @@ def main() -> None:
             r_min=R_MIN,
             r_max=R_MAX,
             porosity=POROSITY,
-            isotropic_stress=1e5,
+            isotropic_stress=a.stress,
             seed=a.seed,
             **opts,
         )
         cpu = time.process_time()
-        s = build_specimen(cfg, MaterialConfig(), threads=a.threads)
+        material = MaterialConfig(emod=a.emod, pb_emod=a.emod)
+        s = build_specimen(cfg, material, threads=a.threads)
         cpu = time.process_time() - cpu
         out = {
             k: s.summary()[k]
@@ -68,6 +72,7 @@ def main() -> None:
             isotropic_stress_pa=s.isotropic_stress_pa,
             genesis_steps=s.genesis_steps,
             threads=a.threads,
+            emod_pa=material.emod,
             floater_method=s.floater_method,
             # All threads' CPU time: unlike the wall clock it does not count time stopped.
             cpu_seconds=round(cpu, 1),
