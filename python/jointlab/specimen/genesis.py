@@ -330,21 +330,17 @@ def build_specimen(
         seat=seat,
     )
     earlier = None
-    attempts = _attempts(packing, material, divider)
-    for k, cfg in enumerate(attempts):
+    *tries, last = _attempts(packing, material, divider)
+    for cfg in tries:
         try:
-            spec = _build(cfg, material, t0=t0, earlier=earlier, **kw)
+            return replace(_build(cfg, material, t0=t0, **kw), packing=packing)
         except PorosityMissed as e:
-            if k == len(attempts) - 1:
-                raise
             earlier = e.earlier
             info = dict(reason=str(e), steps=earlier.steps)
             earlier.log.append(("seat_first_given_up", info))
             if progress is not None:
                 progress("seat_first_given_up", info)
-        else:
-            return replace(spec, packing=packing)
-    raise AssertionError("unreachable: the last attempt returns or raises")
+    return replace(_build(last, material, t0=t0, earlier=earlier, **kw), packing=packing)
 
 
 def _attempts(
