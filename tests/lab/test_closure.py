@@ -24,8 +24,14 @@ from pydantic import ValidationError
 
 from jointlab.cli import main
 from jointlab.engine import World
+from jointlab.errors import JointlabError
 from jointlab.lab.closure import ClosureConfig, ClosureLoading, load_closure
-from jointlab.lab.closure_theory import RigidBlockClosure, law_closure, law_stress
+from jointlab.lab.closure_theory import (
+    RigidBlockClosure,
+    calibrate_micro_law,
+    law_closure,
+    law_stress,
+)
 from jointlab.specimen import MaterialConfig, PackingConfig
 from jointlab.specimen.genesis import Specimen
 from jointlab.specimen.joint_config import JointConfig, SmoothJointConfig
@@ -134,6 +140,28 @@ def test_rigid_block_sum_by_hand():
         assert rb.stress(g + extra) == pytest.approx(want, rel=1e-9)
 
 
+def test_calibration_keeps_the_set_law_where_the_contacts_tile_the_joint():
+    # Aligned rows: the rigid-block sum is the set law itself (test above), so the micro law
+    # that makes the joint follow the set law is the set law. The fit starts there and its
+    # residual is round-off; 1e-9 is far above the bisection's 2^-60 and far below any change.
+    js = lattice(12, 4, walls=False)
+    stresses = np.linspace(0.5e6, 5e6, 10)
+    micro, residual = calibrate_micro_law(
+        js.world, js.polyline, js.upper, LAW, js.length, 1.0, stresses, 0.0
+    )
+    assert micro.sj_bb_kini == pytest.approx(LAW.sj_bb_kini, rel=1e-9)
+    assert micro.sj_bb_vm == pytest.approx(LAW.sj_bb_vm, rel=1e-9)
+    assert (micro.sj_bb_kwall, micro.sj_bb_dmax) == (LAW.sj_bb_kwall, LAW.sj_bb_dmax)
+    assert np.abs(residual).max() < 1e-9
+
+
+def test_calibration_needs_a_barton_bandis_joint():
+    js = lattice(12, 4, walls=False)
+    linear = SmoothJointConfig(sj_kn="6 GPa/m", sj_ks=0.0, sj_fric=0.7)
+    with pytest.raises(JointlabError, match="Barton-Bandis"):
+        calibrate_micro_law(js.world, js.polyline, js.upper, linear, js.length, 1.0, [1e6], 0.0)
+
+
 def _branches(h: pd.DataFrame, cycle: int):
     c = h[h.cycle == cycle]
     return c[c.branch == 1], c[c.branch == -1]
@@ -238,6 +266,48 @@ def test_random_cut_joint_follows_its_contacts(quick_run):
     assert summary["inertial_number"] < 1e-3
 
 
+@pytest.fixture(scope="module")
+def calibrated_run(tmp_path_factory):
+    """The quick example with the joint calibrated (loading.calibrate_joint)."""
+    folder = tmp_path_factory.mktemp("calibrated")
+    path = folder / "calibrated.toml"
+    text = EXAMPLE.read_text()
+    assert "\n# calibrate_joint = true" in text
+    path.write_text(text.replace("\n# calibrate_joint = true", "\ncalibrate_joint = true"))
+    assert _cli(["closure", str(path), "--out", str(folder / "run"), "--quiet"]) == 0
+    return folder / "run"
+
+
+def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
+    h = pd.read_csv(calibrated_run / "history.csv")
+    summary = json.loads((calibrated_run / "summary.json").read_text())
+    load, _ = _branches(h, 1)
+    s, d = load.joint_normal_stress_pa.to_numpy(), load.joint_closure_m.to_numpy()
+    # The contacts' k_ini and V_m are fitted so that this joint's rigid-block sum follows the
+    # set hyperbola (its 15 gap pairs that close as it loads included). Measured: micro k_ini
+    # 5.15 GPa/m and V_m 0.420 mm (-14%, +6% from the set 6 GPa/m, 0.397 mm: the softer start
+    # makes up for the pairs that join in, the larger V_m for their stiffening), the fit's own
+    # largest difference 1.26%.
+    assert summary["calibrated_joint"] is True
+    assert 0.7 * 6e9 < summary["micro_sj_bb_kini_pa_per_m"] < 6e9
+    assert 0.397e-3 < summary["micro_sj_bb_vm_m"] < 1.3 * 0.397e-3
+    assert abs(summary["calibration_max_deviation_fraction"]) < 0.02
+    # The issue's check, met this way: the measured closure is within 3% of the set law's over
+    # the loaded range (measured +1.96% at most: the fit's 1.26% plus the 0.86% by which the
+    # rock's local compression makes the joint more compliant than rigid blocks).
+    m = s >= COMPARE_FROM * s.max()
+    ratio = d[m] / (law_closure(LAW, s[m]) - law_closure(LAW, summary["seated_normal_stress_pa"]))
+    assert np.abs(ratio - 1).max() < TOL, ratio
+    assert summary["set_law_max_deviation_fraction"] == pytest.approx(
+        ratio[np.argmax(np.abs(ratio - 1))] - 1, abs=1e-9
+    )
+    assert abs(summary["rigid_block_max_deviation_fraction"]) < TOL
+    # Below 10% of the peak the calibrated joint is softer than the set law: its initial
+    # stiffness is the micro k_ini's share, not k_ini (measured 5.23 GPa/m).
+    assert summary["initial_normal_stiffness_pa_per_m"] < 6e9
+    assert h.joint_closure_m.max() <= 0.3e-3 and h.engine_max_closure_m.max() <= 0.3e-3
+
+
 def test_run_folder_holds_the_files_and_plots(quick_run):
     for name in (
         "config.toml",
@@ -278,6 +348,14 @@ def test_bad_input_exits_2_naming_the_field(tmp_path, capsys):
         "negative": (text.replace('"5 MPa"', '"-5 MPa"'), "loading.target_stress"),
         "zero": (text.replace('"5 MPa"', "0"), "loading.target_stress"),
         "below_seating": (text.replace('"5 MPa"', '"1 kPa"'), "target_stress"),
+        "calibrate_linear": (
+            text.replace("# calibrate_joint = true", "calibrate_joint = true")
+            .replace('sj_bb_kini = "6 GPa/m"', 'sj_kn = "6 GPa/m"')
+            .replace('sj_bb_vm = "0.397 mm"\n', "")
+            .replace('sj_bb_kwall = "100 GPa/m"\n', "")
+            .replace('sj_bb_dmax = "0.3 mm"\n', ""),
+            "calibrate_joint",
+        ),
     }
     for name, (body, needle) in cases.items():
         path = tmp_path / f"{name}.toml"

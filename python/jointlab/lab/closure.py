@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import Field, model_validator
 
-from jointlab.lab.closure_theory import RigidBlockClosure, law_closure
+from jointlab.lab.closure_theory import RigidBlockClosure, calibrate_micro_law, law_closure
 from jointlab.lab.common import (
     LoadingConfig,
     Strict,
@@ -49,14 +49,17 @@ from jointlab.results.progress import Progress
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
 from jointlab.specimen import MaterialConfig, PackingConfig
-from jointlab.specimen.joint_config import JointConfig
-from jointlab.specimen.jointed import JointedSpecimen, build_jointed_specimen
+from jointlab.specimen.joint_config import JointConfig, SmoothJointConfig
+from jointlab.specimen.jointed import JOINT_LAW, JointedSpecimen, build_jointed_specimen
 from jointlab.theory.bandis import fit_hyperbola
 from jointlab.units import Stress, Velocity
 
 # The deviations are taken over the loading points above this fraction of the peak stress:
 # below it a closure of a few microns is compared, where a 0.1 um wobble is already 3%.
 COMPARE_FROM = 0.1
+# calibrate_joint: the stresses the micro law is fitted at, evenly from COMPARE_FROM of the
+# target to it (the range the deviations are reported over).
+CALIBRATION_POINTS = 40
 # The initial stiffness is the tangent at the seated start of a parabola through the first
 # loading points up to this fraction of the peak.
 INITIAL_FRACTION = 0.1
@@ -71,6 +74,14 @@ class ClosureLoading(LoadingConfig):
     the test specimens did not move (0.1%) between 5 and 20 mm/s. ``unload_stress`` (default
     the seating stress) ends each unloading branch. ``gauge_band``: thickness of the disc band
     on each side of the joint that measures the closure, in mean disc diameters.
+
+    ``calibrate_joint``: the joint law's ``sj_bb_kini`` and ``sj_bb_vm`` are the joint's
+    macroscopic closure curve (the set law), not each contact's: once seated, the contacts'
+    own values are fitted so that this joint's rigid-block sum follows the set law from
+    COMPARE_FROM of the target stress to it
+    (:func:`~jointlab.lab.closure_theory.calibrate_micro_law`), and the test runs with them.
+    The summary gives them (``micro_sj_bb_kini_pa_per_m``, ``micro_sj_bb_vm_m``), to copy into
+    ``[joint.law]`` of a shear test on the same specimen.
     """
 
     target_stress: Stress = Field(gt=0)
@@ -79,6 +90,7 @@ class ClosureLoading(LoadingConfig):
     unload_stress: Stress | None = Field(default=None, gt=0)
     gauge_band: float = Field(default=3.0, gt=0)
     sample_every: int = Field(default=100, ge=1, description="steps between history samples")
+    calibrate_joint: bool = False
 
     @model_validator(mode="after")
     def _levels(self) -> ClosureLoading:
@@ -108,6 +120,15 @@ class ClosureConfig(Strict):
     loading: ClosureLoading
     threads: int = Field(default=1, ge=1, le=256)
 
+    @model_validator(mode="after")
+    def _calibration(self) -> ClosureConfig:
+        if self.loading.calibrate_joint and not self.joint.law.barton_bandis:
+            raise ValueError(
+                "loading.calibrate_joint fits the joint's Barton-Bandis k_ini and V_m: give the "
+                "joint law sj_bb_kini, sj_bb_vm, sj_bb_kwall and sj_bb_dmax instead of sj_kn"
+            )
+        return self
+
 
 @dataclass(frozen=True)
 class StressLevel:
@@ -134,6 +155,11 @@ class ClosureRun:
     velocity: float
     start_contacts: int
     start_bonds: int
+    # The contacts' own law: the set one, or the calibrated one (calibrate_joint).
+    micro_law: SmoothJointConfig
+    # calibrate_joint: the relative closure difference from the set law the calibrated
+    # rigid-block sum leaves at the calibration stresses (None without calibration).
+    calibration_residual: np.ndarray | None = None
 
 
 def load_closure(
@@ -148,17 +174,26 @@ def load_closure(
     if js.normalize_sections() != 1.0:
         # The joint's forces changed by the factor: seat it again on its own sections.
         seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    residual = None
+    if loading.calibrate_joint:
+        stresses = np.linspace(COMPARE_FROM, 1.0, CALIBRATION_POINTS) * loading.target_stress
+        start = joint_normal_force(w, js.upper) / js.length
+        args = (w, js.polyline, js.upper, law, js.length, js.section_scale)
+        law, residual = calibrate_micro_law(*args, stresses, start)
+        w.define_law(JOINT_LAW, "smooth_joint", **law.engine_params())
+        # The contacts' forces follow the new law from their closures: seat them again.
+        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
     start_stress = joint_normal_force(w, js.upper) / js.length
     gauge = JointGauge(w, js.polyline, js.upper, loading.gauge_band * (spec.r_min + spec.r_max))
     expected = RigidBlockClosure(w, js.polyline, js.upper, law, js.length, js.section_scale)
-    start_contacts = len(joint_contact_closures(w, js.upper, law))
+    start_contacts = len(joint_contact_closures(w, js.upper, law, js.section_scale))
     start_bonds = w.bond_counts()[0]
     d0 = w.wall_displacements.copy()
     state = {"cycle": 1, "branch": 1}
 
     def extra(world) -> dict[str, float]:
         d = world.wall_displacements - d0
-        delta = joint_contact_closures(world, js.upper, law)
+        delta = joint_contact_closures(world, js.upper, law, js.section_scale)
         return {
             "joint_closure_m": gauge(world),
             "joint_normal_stress_pa": joint_normal_force(world, js.upper) / js.length,
@@ -170,6 +205,11 @@ def load_closure(
         }
 
     merged = PlatenRun()
+
+    def finish() -> ClosureRun:
+        args = (start_stress, v, start_contacts, start_bonds, law, residual)
+        return ClosureRun(merged, expected, *args)
+
     for cycle in range(1, loading.cycles + 1):
         for branch in (1, -1):
             state.update(cycle=cycle, branch=branch)
@@ -202,9 +242,9 @@ def load_closure(
                 )
             _append(merged, part)
             if not part.stop_reason or part.stop_reason.startswith("step limit"):
-                return ClosureRun(merged, expected, start_stress, v, start_contacts, start_bonds)
+                return finish()
     merged.stop_reason = f"{loading.cycles} cycle(s) done"
-    return ClosureRun(merged, expected, start_stress, v, start_contacts, start_bonds)
+    return finish()
 
 
 def _append(merged: PlatenRun, part: PlatenRun) -> None:
@@ -267,7 +307,15 @@ def summarize(cfg: ClosureConfig, js: JointedSpecimen, run: ClosureRun) -> dict:
         "rigid_block_max_deviation_fraction": float(dev_exp[np.argmax(np.abs(dev_exp))]),
         "joint_contacts_start": run.start_contacts,
         "joint_contacts_peak": int(h.array("joint_contacts")[first][np.argmax(s1)]),
+        "calibrated_joint": run.calibration_residual is not None,
     }
+    if run.calibration_residual is not None:
+        r = run.calibration_residual
+        out |= {
+            "micro_sj_bb_kini_pa_per_m": run.micro_law.sj_bb_kini,
+            "micro_sj_bb_vm_m": run.micro_law.sj_bb_vm,
+            "calibration_max_deviation_fraction": float(r[np.argmax(np.abs(r))]),
+        }
     # The hyperbola is fitted where no contact has passed d_max yet (beyond it the wall's
     # stiffness, not the hyperbola, takes the load).
     fit = first & (s > s0)

@@ -157,3 +157,74 @@ class RigidBlockClosure:
             hi = np.where(below, hi, mid)
         out = 0.5 * (lo + hi)
         return out if np.ndim(stress) else float(out[0])
+
+
+# Gauss-Newton on the logarithms of the micro k_ini and V_m: a step in each of 1e-4 (0.01%)
+# for the Jacobian, far above the bisection's resolution and far below the corrections
+# (which are tens of %). Weighted least squares with Lawson's weight update (each weight times
+# its point's |residual|, renormalised), which moves the fit towards the smallest largest
+# difference over the range, the measure the closure test reports.
+CALIBRATION_STEP = 1e-4
+CALIBRATION_ITERATIONS = 40
+
+
+def calibrate_micro_law(
+    world,
+    polyline,
+    upper,
+    law: SmoothJointConfig,
+    length: float,
+    section_scale: float,
+    stresses,
+    start_stress: float,
+) -> tuple[SmoothJointConfig, np.ndarray]:
+    """The micro Barton-Bandis parameters that make this joint follow the set law as a whole.
+
+    ``law``'s k_ini and V_m are taken as the joint's macroscopic closure curve (the set law, its
+    closure counted from ``start_stress``, the seated state). The contacts' own k_ini and V_m
+    are chosen so that the rigid-block sum over this joint's pairs (:class:`RigidBlockClosure`:
+    the pairs loaded now and those the approach brings into contact) has the set law's closure
+    at ``stresses`` (Pa), in the minimax sense of the relative closure difference (Lawson's
+    weighted least squares);
+    ``sj_bb_kwall`` and ``sj_bb_dmax`` (per contact) stay as set. Returns the micro law and the
+    relative difference its rigid-block sum leaves at each stress. A joint whose pairs tile it
+    and close no gap returns the set law itself.
+    """
+    if not law.barton_bandis:
+        raise JointlabError("calibrating a joint needs its Barton-Bandis law (sj_bb_*)")
+    s = np.asarray(stresses, float)
+    want = law_closure(law, s) - law_closure(law, start_stress)
+
+    def micro(p: np.ndarray) -> SmoothJointConfig:
+        return law.model_copy(
+            update=dict(
+                sj_bb_kini=law.sj_bb_kini * float(np.exp(p[0])),
+                sj_bb_vm=law.sj_bb_vm * float(np.exp(p[1])),
+            )
+        )
+
+    def residual(p: np.ndarray) -> np.ndarray:
+        rb = RigidBlockClosure(world, polyline, upper, micro(p), length, section_scale)
+        return rb.closure(s) / want - 1.0
+
+    p = np.zeros(2)
+    r = residual(p)
+    weight = np.full(s.size, 1.0 / s.size)
+    for _ in range(CALIBRATION_ITERATIONS):
+        jac = np.empty((s.size, 2))
+        for j in range(2):
+            q = p.copy()
+            q[j] += CALIBRATION_STEP
+            jac[:, j] = (residual(q) - r) / CALIBRATION_STEP
+        root = np.sqrt(weight)[:, None]
+        step = np.linalg.lstsq(root * jac, -root[:, 0] * r, rcond=None)[0]
+        if micro(p + step).sj_bb_vm <= law.sj_bb_dmax:
+            raise JointlabError(
+                "calibrating the joint: the micro closure limit V_m would fall below sj_bb_dmax "
+                f"({law.sj_bb_dmax} m); lower sj_bb_dmax or the target stress"
+            )
+        p = p + step
+        r = residual(p)
+        weight = weight * np.abs(r) + 1e-12
+        weight /= weight.sum()
+    return micro(p), r

@@ -92,15 +92,18 @@ class JointGauge:
         return a_lo - a_up
 
 
-def joint_contact_closures(world, upper, law: SmoothJointConfig) -> np.ndarray:
+def joint_contact_closures(
+    world, upper, law: SmoothJointConfig, section_scale: float = 1.0
+) -> np.ndarray:
     """Closure (m) of every active contact across the joint, from its normal force Fn =
-    A sigma(delta) with A = 2 sj_rmul min(r1, r2): delta = sigma^-1(Fn / A). With joint-side
-    checking on (the default) these are exactly the joint's smooth-joint contacts."""
+    A sigma(delta) with A = 2 s sj_rmul min(r1, r2) (s the joint's section factor):
+    delta = sigma^-1(Fn / A). With joint-side checking on (the default) these are exactly the
+    joint's smooth-joint contacts."""
     c = world.contacts()
     up = np.asarray(upper, bool)
     across = up[c["a"]] != up[c["b"]]
     r = world.radii
-    area = 2 * law.sj_rmul * np.minimum(r[c["a"][across]], r[c["b"][across]])
+    area = section_scale * 2 * law.sj_rmul * np.minimum(r[c["a"][across]], r[c["b"][across]])
     return law_closure(law, c["normal_force"][across] / area)
 
 
