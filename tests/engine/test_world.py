@@ -121,6 +121,7 @@ def test_energy_keys(small_world):
         "boundary",
         "body",
         "bond_break",
+        "supplied",
         "balance",
     }
     assert e["damping"] > 0

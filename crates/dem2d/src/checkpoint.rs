@@ -11,7 +11,7 @@ use crate::world::World;
 
 const MAGIC: &[u8; 8] = b"DEM2DCKP";
 /// Bump whenever the serialized layout of [`World`] changes.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 
 fn ckpt_err(path: &Path, reason: impl std::fmt::Display) -> Error {
     Error::Checkpoint {

@@ -18,6 +18,7 @@ pub mod integrate;
 pub mod isa;
 pub mod joints;
 pub mod measure;
+pub mod mobilisation;
 pub mod output;
 pub mod par;
 pub mod particles;

@@ -31,6 +31,8 @@ pub struct EnergyReport {
     pub boundary: f64,
     pub body: f64,
     pub bond_break: f64,
+    /// Energy put into contacts by no force's work (`EnergyTally::supplied`).
+    pub supplied: f64,
 }
 
 impl EnergyReport {
@@ -39,6 +41,7 @@ impl EnergyReport {
         self.kinetic + self.strain + self.friction + self.damping + self.dashpot + self.bond_break
             - self.boundary
             - self.body
+            - self.supplied
     }
 }
 
@@ -104,6 +107,7 @@ impl World {
             boundary: e.boundary,
             body: e.body,
             bond_break: e.bond_break,
+            supplied: e.supplied,
         }
     }
 

@@ -113,6 +113,7 @@ impl World {
             + r0.strain
             + (r.boundary - r0.boundary).abs()
             + (r.body - r0.body).abs()
+            + (r.supplied - r0.supplied).abs()
             + (r.friction - r0.friction)
             + (r.damping - r0.damping)
             + (r.dashpot - r0.dashpot);
@@ -383,6 +384,9 @@ impl World {
             par,
         );
         self.active = [s1.active, s2.active];
+        // The smooth joint's mobilised start: each such law's mean mobilisation for the next pass
+        // (returns at once when no law has it on).
+        self.update_mobilisation();
         self.log_cracks(&s1.failures);
         if s1.max_overlap_ratio > guard {
             let [a, b] = self.pp.ids[s1.worst_contact];
@@ -460,6 +464,7 @@ impl World {
         let e = &mut self.energy;
         e.friction += s1.friction + s2.friction;
         e.dashpot += s1.dashpot + s2.dashpot;
+        e.supplied += s1.supplied + s2.supplied;
         e.damping -= si.damping_work;
         e.body += si.body_work;
         e.boundary += boundary + si.constraint_work;

@@ -104,6 +104,9 @@ pub struct EnergyTally {
     pub body: f64,
     /// Elastic energy released by bond failures (>= 0).
     pub bond_break: f64,
+    /// Elastic energy put into contacts by no force's work: the shear force the smooth joint's
+    /// mobilised start gives entering pairs (`sj_mob`; 0 without it). An input, like `boundary`.
+    pub supplied: f64,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -316,6 +319,13 @@ impl World {
     ) -> Result<usize> {
         let l = self.law_index(law)?;
         if let Law::SmoothJoint(sj) = &self.laws[l as usize] {
+            if sj.mobilised {
+                return Err(Error::invalid(
+                    format!("wall law {law}"),
+                    "is a smooth joint with the mobilised start (sj_mob = 1), which needs a \
+                     pair's lateral window across the joint; a wall contact has none",
+                ));
+            }
             if sj.geometric {
                 return Err(Error::invalid(
                     format!("wall law {law}"),

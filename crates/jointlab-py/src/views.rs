@@ -55,6 +55,7 @@ pub fn energy_dict<'py>(py: Python<'py>, w: &World) -> PyResult<Bound<'py, PyDic
         ("boundary", e.boundary),
         ("body", e.body),
         ("bond_break", e.bond_break),
+        ("supplied", e.supplied),
         ("balance", e.balance()),
     ] {
         d.set_item(k, v)?;

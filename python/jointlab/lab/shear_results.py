@@ -80,6 +80,8 @@ def summarize(cfg, h: pd.DataFrame, state: dict) -> dict:
         "boundary_condition": "CNS" if cfg.normal.k_cns is not None else "CNL",
         # Which closure mode the joint ran in: the default depends on how it was made.
         "joint_closure": cfg.joint.law.sj_closure,
+        # Whether new joint contacts took the joint's mobilisation (sj_shear_start).
+        "joint_shear_start": cfg.joint.law.sj_shear_start,
         # The joint's section factor (1 with PFC's sections, sj_sections = "disc").
         "joint_section_scale": state["joint_section_scale"],
         "normal_stress_pa": s0,

@@ -50,6 +50,12 @@ class SmoothJointConfig(BaseModel):
     ``sj_geom = 1``; docs/models/smooth_joint.md, "Closure modes", has the lab numbers). Not for
     a cut specimen, whose discs straddle the joint line.
 
+    ``sj_shear_start``: ``"unloaded"`` (default, PFC's) starts every new contact with no shear
+    force; ``"mobilised"`` keeps a young contact's shear force at least at the joint's mean
+    mobilisation times its friction limit while its normal force grows (engine ``sj_mob = 1``;
+    docs/models/smooth_joint.md, "Mobilised start"): a sliding joint whose contacts die before
+    they are mobilised (a soft ``sj_ks``) then slides at ``sj_fric`` sigma_n. Needs ``sj_ks > 0``.
+
     ``sj_sections``: ``"joint_length"`` scales every contact's section 2 sj_rmul
     min(r1, r2) by one factor per joint, set when the lab test has seated (closure) or
     consolidated (shear) the joint, so that the contacts then carrying load add up to the joint's
@@ -77,6 +83,7 @@ class SmoothJointConfig(BaseModel):
     sj_bb_dmax: Length | None = Field(default=None, gt=0)
     sj_closure: Literal["incremental", "geometric"] = "incremental"
     sj_sections: Literal["joint_length", "disc"] = "disc"
+    sj_shear_start: Literal["unloaded", "mobilised"] = "unloaded"
 
     @model_validator(mode="after")
     def _normal_stiffness(self) -> SmoothJointConfig:
@@ -93,6 +100,11 @@ class SmoothJointConfig(BaseModel):
             raise ValueError(
                 f"sj_bb_dmax ({self.sj_bb_dmax} m) must be below sj_bb_vm ({self.sj_bb_vm} m), "
                 "the closure limit of the hyperbola"
+            )
+        if self.sj_shear_start == "mobilised" and not self.sj_ks > 0:
+            raise ValueError(
+                "sj_shear_start = 'mobilised' needs sj_ks > 0: the shear spring holds the "
+                "mobilised force"
             )
         return self
 
@@ -124,6 +136,8 @@ class SmoothJointConfig(BaseModel):
         if self.sj_closure == "geometric":
             # Only when asked: the default law's parameters are what they always were.
             p["sj_geom"] = 1.0
+        if self.sj_shear_start == "mobilised":
+            p["sj_mob"] = 1.0
         if self.bonded:
             p |= {
                 "sj_ten": self.sj_ten or 0.0,

@@ -81,6 +81,9 @@ pub struct LawOutput {
     pub friction: f64,
     /// Energy dissipated by viscous dashpots this step.
     pub dashpot: f64,
+    /// Elastic energy put into the contact this step by no force's work (the smooth joint's
+    /// mobilised start); an input to the energy books, like the boundary work.
+    pub supplied: f64,
     /// Set on the step a bond breaks; the force above is already the unbonded one.
     pub failed: Option<FailureInfo>,
 }

@@ -22,6 +22,8 @@ pub struct ForceStats {
     pub worst_contact: usize,
     pub friction: f64,
     pub dashpot: f64,
+    /// Energy the laws put into contacts with no force's work (`LawOutput::supplied`).
+    pub supplied: f64,
     pub active: usize,
     /// Bonds that broke this pass: (contact index, how), in contact order.
     pub failures: Vec<(usize, FailureInfo)>,
@@ -37,6 +39,7 @@ impl ForceStats {
             }
             s.friction += p.friction;
             s.dashpot += p.dashpot;
+            s.supplied += p.supplied;
             s.active += p.active;
             s.failures.extend(p.failures);
         }
@@ -332,6 +335,7 @@ fn pair_kernel<L: ContactLaw>(
     }
     s.friction += o.friction;
     s.dashpot += o.dashpot;
+    s.supplied += o.supplied;
     s.active += lw.active(st) as usize;
     let r_small = ra.min(rb);
     // Smooth joints let discs pass through each other: their overlap is no sign of a
@@ -452,6 +456,7 @@ fn wall_kernel<L: ContactLaw>(
     };
     s.friction += o.friction;
     s.dashpot += o.dashpot;
+    s.supplied += o.supplied;
     s.active += lw.active(st) as usize;
     if overlap > q.guard * rb && overlap / rb > s.max_overlap_ratio {
         s.max_overlap_ratio = overlap / rb;
