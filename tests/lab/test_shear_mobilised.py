@@ -40,11 +40,13 @@ def test_a_soft_joint_slides_at_mu_sigma_n(mobilised):
     s, h = mobilised
     ratio = h[h.shear_displacement_m > 1e-3].shear_stress_pa / MU_SIGMA
     # Measured over the 11 mm: mean 1.0006, band 0.920-1.084, std 0.039 (without the option:
-    # mean 0.590, band 0.455-0.742). Every contact in the entry half of its window holds at
-    # least the joint's mobilisation and the others slip at mu Fn, so the contacts' shear sum is
-    # mu sigma_n; what departs from it is the ramp's lateral force (conservative: zero over a
-    # contact's life) and the contact turnover, whose fluctuation (std 0.04 over ~6 contact
-    # lifetimes) allows 3% on the mean. The band: +-15%, below the 1.2 at which the locking
+    # mean 0.590, band 0.455-0.742, so both checks fail without it). Pairs in the entry half of
+    # their window hold at least the joint's mobilisation and the others slip at mu Fn, so the
+    # contacts' shear sum is mu sigma_n; what departs from it is the ramp's lateral force
+    # (conservative: zero over a contact's life) and the contact turnover. The run is
+    # deterministic; the tolerances are for another packing (a change in genesis): the samples'
+    # std 0.039 over ~6 contact lifetimes (11 mm / ~1.6 mm) gives a standard error of ~0.016 on
+    # the mean, and 3% is about two of those. The band: +-15%, below the 1.2 at which the locking
     # joint of test_shear_joint.py spikes.
     assert ratio.mean() == pytest.approx(1.0, abs=0.03), ratio.mean()
     assert 0.85 <= ratio.min() and ratio.max() <= 1.15, (ratio.min(), ratio.max())
