@@ -63,3 +63,48 @@ pub fn split_mut<T>(mut s: &mut [T]) -> Vec<&mut [T]> {
     out.push(s);
     out
 }
+
+/// Split a mutable slice into the consecutive `spans` (from its start; the last may end short
+/// of the slice's end, the rest is left out).
+pub fn split_spans<T>(
+    mut s: &mut [T],
+    spans: impl Iterator<Item = std::ops::Range<usize>>,
+) -> Vec<&mut [T]> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    for r in spans {
+        debug_assert_eq!(r.start, at);
+        let (head, tail) = std::mem::take(&mut s).split_at_mut(r.len());
+        out.push(head);
+        s = tail;
+        at = r.end;
+    }
+    out
+}
+
+/// `n` copies of `x`, written by the threads when `parallel` (a serial fill of a rebuild's
+/// contact outputs, a few MB, costs about as much as a plain step's integration of a chunk).
+pub fn filled<T: Clone + Send + Sync>(x: T, n: usize, parallel: bool) -> Vec<T> {
+    #[cfg(feature = "parallel")]
+    if parallel && n > CHUNK {
+        use rayon::prelude::*;
+        let mut v = Vec::with_capacity(n);
+        v.par_extend(rayon::iter::repeat_n(x, n).with_min_len(CHUNK));
+        return v;
+    }
+    let _ = parallel;
+    vec![x; n]
+}
+
+/// Drop a vector's items, on the threads when `parallel`: dropping a list of enum states
+/// reads every item's tag, a pass over the whole list.
+pub fn drop_vec<T: Send>(v: Vec<T>, parallel: bool) {
+    #[cfg(feature = "parallel")]
+    if parallel && v.len() > CHUNK {
+        use rayon::prelude::*;
+        v.into_par_iter().with_min_len(CHUNK).for_each(drop);
+        return;
+    }
+    let _ = parallel;
+    drop(v);
+}

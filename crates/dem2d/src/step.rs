@@ -1,7 +1,7 @@
 //! The time-step loop: neighbour-list rebuilds (Verlet criterion), the force pass, the fused
 //! gather and integration, walls and servos, energy tallies and the blow-up guard.
 
-use crate::contact::store::Adjacency;
+use crate::contact::store::{Adjacency, MergePart};
 use crate::contact::{Law, Pair};
 use crate::error::{Error, Result};
 use crate::forces;
@@ -176,14 +176,23 @@ impl World {
         // rebuild makes the allocator's per-thread arenas hold on to ~20% more memory.
         let mut bufs = std::mem::take(&mut self.pair_bufs);
         bufs.resize_with(ranges.len(), Vec::new);
-        let work: Vec<_> = bufs.into_iter().zip(ranges).collect();
-        let bufs = map_items(work, self.parallel(), |(mut v, r)| {
+        // Each range's new pairs are merged with the old contacts of the same bodies a; what
+        // each range keeps is counted here, while its pairs are in cache, so that the merge
+        // can write every range's contacts straight into place.
+        let spans = self.pp.spans(&ranges);
+        let (old, laws) = (&self.pp, &self.laws);
+        let work: Vec<_> = bufs.into_iter().zip(ranges).zip(spans).collect();
+        let found = map_items(work, self.parallel(), |((mut v, r), span)| {
             v.clear();
             grid.pairs_for(p, margin, r, &mut v);
-            v
+            let len = old.merged_len(span.clone(), &v, laws);
+            (v, span, len)
         });
-        let n_pairs = bufs.iter().map(Vec::len).sum();
-        let new_pp = bufs.iter().flatten().copied();
+        let parts = found.iter().map(|(v, span, len)| MergePart {
+            new: v,
+            old: span.clone(),
+            len: *len,
+        });
 
         let mut new_pw = Vec::new();
         let mut cand = Vec::new();
@@ -192,38 +201,46 @@ impl World {
             grid.wall_candidates(wall, p, margin, r_max, &mut cand);
             new_pw.extend(cand.iter().map(|&b| [wi as u32, b]));
         }
-        let (laws, assign, joints) = (&self.laws, &self.assign, &self.joints);
-        self.pp.merge(new_pp, n_pairs, laws, |[a, b]| {
-            let (a, b) = (a as usize, b as usize);
-            // Joint-side checking first: a pair split by a joint is a smooth joint, whatever
-            // the group table says (a bit test per new pair; the force pass is untouched).
-            if let Some((l, nj, scale)) = joints.across(p, a, b) {
-                let pair = Pair::Particles {
-                    ra: p.r[a],
-                    rb: p.r[b],
-                };
-                return (l, laws[l as usize].new_joint_state(pair, nj, scale));
-            }
-            let l = assign
-                .law_for(p.group[a], p.group[b])
-                .expect("check_laws_assigned ran when the groups last changed");
-            (
-                l,
-                laws[l as usize].new_state(Pair::Particles {
-                    ra: p.r[a],
-                    rb: p.r[b],
-                }),
-            )
-        });
-        let walls = &self.walls;
-        self.pw
-            .merge(new_pw.iter().copied(), new_pw.len(), laws, |[w, b]| {
-                let l = walls[w as usize].law;
+        let (assign, joints) = (&self.assign, &self.joints);
+        self.pp
+            .merge_parts(parts.collect(), laws, self.parallel(), |[a, b]| {
+                let (a, b) = (a as usize, b as usize);
+                // Joint-side checking first: a pair split by a joint is a smooth joint, whatever
+                // the group table says (a bit test per new pair; the force pass is untouched).
+                if let Some((l, nj, scale)) = joints.across(p, a, b) {
+                    let pair = Pair::Particles {
+                        ra: p.r[a],
+                        rb: p.r[b],
+                    };
+                    return (l, laws[l as usize].new_joint_state(pair, nj, scale));
+                }
+                let l = assign
+                    .law_for(p.group[a], p.group[b])
+                    .expect("check_laws_assigned ran when the groups last changed");
                 (
                     l,
-                    laws[l as usize].new_state(Pair::Wall { r: p.r[b as usize] }),
+                    laws[l as usize].new_state(Pair::Particles {
+                        ra: p.r[a],
+                        rb: p.r[b],
+                    }),
                 )
             });
+        // The wall list is short (the particles along the walls): one part, merged here.
+        let walls = &self.walls;
+        let all = 0..self.pw.len();
+        let part = MergePart {
+            len: self.pw.merged_len(all.clone(), &new_pw, laws),
+            new: &new_pw,
+            old: all,
+        };
+        self.pw.merge_parts(vec![part], laws, false, |[w, b]| {
+            let l = walls[w as usize].law;
+            (
+                l,
+                laws[l as usize].new_state(Pair::Wall { r: p.r[b as usize] }),
+            )
+        });
+        let bufs = found.into_iter().map(|(v, _, _)| v).collect();
         self.pair_bufs = bufs;
 
         let p = &mut self.particles;

@@ -6,7 +6,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{ContactState, Law};
+use std::mem::MaybeUninit;
+use std::ops::Range;
+
+use crate::contact::{ContactState, Law, LinearState};
+use crate::par::{drop_vec, filled, map_items, split_spans};
 
 /// What one contact does to one of its bodies this step: force (N/m) and moment (N m/m),
 /// lever arm included. A view of one side of a [`ContactOut`].
@@ -61,55 +65,125 @@ impl ContactList {
         self.ids.is_empty()
     }
 
-    /// Replace the list by the sorted candidate pairs `new_ids` (`new_len` of them), carrying over the state of
-    /// pairs already present and creating state for new ones with `create`. Persistent
-    /// contacts of the old list that are no longer candidates are kept.
-    pub fn merge(
+    /// Where the contacts of each range of bodies a sit in this list, which is sorted by
+    /// (a, b): consecutive spans from the list's start, the last running to its end.
+    pub fn spans(&self, ranges: &[Range<usize>]) -> Vec<Range<usize>> {
+        let mut start = 0;
+        let last = ranges.len().saturating_sub(1);
+        let mut spans = Vec::with_capacity(ranges.len());
+        for (k, r) in ranges.iter().enumerate() {
+            let end = if k == last {
+                self.len()
+            } else {
+                start + self.ids[start..].partition_point(|id| (id[0] as usize) < r.end)
+            };
+            spans.push(start..end);
+            start = end;
+        }
+        spans
+    }
+
+    /// How many contacts the merge of the sorted candidate pairs `new` into the span `old` of
+    /// this list keeps (see [`ContactList::merge_parts`]).
+    pub fn merged_len(&self, old: Range<usize>, new: &[[u32; 2]], laws: &[Law]) -> usize {
+        let (law, state) = (&self.law[old.clone()], &self.state[old.clone()]);
+        let mut n = 0;
+        merge_walk(&self.ids[old], new, |step| {
+            n += usize::from(step.keeps(|k| persistent(laws, law[k], &state[k])));
+        });
+        n
+    }
+
+    /// Replace the list by the merge of each part's sorted candidate pairs with its span of the
+    /// old list, carrying over the state of pairs already present and creating state for new
+    /// ones with `create`; persistent contacts that are no longer candidates are kept. The
+    /// parts' spans must be consecutive and cover the list ([`ContactList::spans`]).
+    ///
+    /// Parts split by ranges of body a give the same list, bit for bit, as one merge of all the
+    /// new pairs with the whole list: both are sorted by (a, b), so that merge takes every
+    /// contact of one range before any of the next. So the parts are merged independently, on
+    /// threads when `parallel`, each straight into its place in the new list.
+    pub fn merge_parts(
         &mut self,
-        new_ids: impl Iterator<Item = [u32; 2]>,
-        new_len: usize,
+        parts: Vec<MergePart>,
         laws: &[Law],
-        mut create: impl FnMut([u32; 2]) -> (u16, ContactState),
+        parallel: bool,
+        create: impl Fn([u32; 2]) -> (u16, ContactState) + Sync,
     ) {
-        let old = std::mem::take(self);
+        let mut old = std::mem::take(self);
         // Outputs are rewritten by the next force pass before anything reads them: the old ones
-        // are freed here and the new list starts zeroed, so the merge's peak holds one copy.
-        let cap = new_len + old.len() / 8;
-        let mut new_ids = new_ids.peekable();
-        drop(old.out);
-        let mut next = ContactList {
-            ids: Vec::with_capacity(cap),
-            law: Vec::with_capacity(cap),
-            state: Vec::with_capacity(cap),
+        // are freed here and the new ones made once the old list is gone, so that the merge's
+        // peak holds one copy.
+        drop(std::mem::take(&mut old.out));
+        let lens: Vec<usize> = parts.iter().map(|p| p.len).collect();
+        let (old_ids, old_law) = (&old.ids, &old.law);
+        let states = split_spans(&mut old.state, parts.iter().map(|p| p.old.clone()));
+        let mut next = ContactList::build_in_pieces(&lens, |pieces| {
+            let work: Vec<_> = parts.into_iter().zip(states).zip(pieces).collect();
+            map_items(work, parallel, |((part, state), mut piece)| {
+                let (ids, law) = (&old_ids[part.old.clone()], &old_law[part.old]);
+                merge_walk(ids, part.new, |step| match step {
+                    Step::Old { k, .. } => {
+                        if step.keeps(|k| persistent(laws, law[k], &state[k])) {
+                            piece.push(ids[k], law[k], take_state(&mut state[k]));
+                        }
+                    }
+                    Step::New(id) => {
+                        let (l, s) = create(id);
+                        piece.push(id, l, s);
+                    }
+                });
+                piece
+            })
+        });
+        drop_vec(old.state, parallel);
+        next.out = filled(ContactOut::default(), next.len(), parallel);
+        *self = next;
+    }
+
+    /// A list of `lens.iter().sum()` contacts (outputs left empty), whose consecutive pieces
+    /// of `lens[k]` contacts `fill` writes, possibly on several threads at once, and hands back.
+    /// Panics, leaking what was written, unless every piece came back full.
+    fn build_in_pieces(
+        lens: &[usize],
+        fill: impl for<'a> FnOnce(Vec<ListPiece<'a>>) -> Vec<ListPiece<'a>>,
+    ) -> ContactList {
+        let total: usize = lens.iter().sum();
+        let mut l = ContactList {
+            ids: Vec::with_capacity(total),
+            law: Vec::with_capacity(total),
+            state: Vec::with_capacity(total),
             out: Vec::new(),
         };
-        // Consume the old list in order, moving states (a bond's box moves, it is not copied).
-        let mut old_items = old.ids.into_iter().zip(old.law).zip(old.state).peekable();
-        loop {
-            let next_old = old_items.peek().map(|((id, _), _)| *id);
-            let next_new = new_ids.peek().copied();
-            let (take_old, take_new) = match (next_old, next_new) {
-                (None, None) => break,
-                (Some(o), Some(n)) => (o <= n, o >= n),
-                (Some(_), None) => (true, false),
-                (None, Some(_)) => (false, true),
-            };
-            if take_old {
-                let ((id, law), state) = old_items.next().expect("peeked");
-                // A pair that is no longer a candidate survives only if it is persistent.
-                if take_new || laws[law as usize].persistent(&state) {
-                    next.push(id, law, state);
-                }
-            } else if let Some(n) = next_new {
-                let (law, state) = create(n);
-                next.push(n, law, state);
+        let full = {
+            let mut ids = &mut l.ids.spare_capacity_mut()[..total];
+            let mut law = &mut l.law.spare_capacity_mut()[..total];
+            let mut state = &mut l.state.spare_capacity_mut()[..total];
+            let mut pieces = Vec::with_capacity(lens.len());
+            for &n in lens {
+                let (i, rest_i) = std::mem::take(&mut ids).split_at_mut(n);
+                let (a, rest_a) = std::mem::take(&mut law).split_at_mut(n);
+                let (s, rest_s) = std::mem::take(&mut state).split_at_mut(n);
+                (ids, law, state) = (rest_i, rest_a, rest_s);
+                pieces.push(ListPiece {
+                    ids: i,
+                    law: a,
+                    state: s,
+                    len: 0,
+                });
             }
-            if take_new {
-                new_ids.next();
-            }
+            let back = fill(pieces);
+            back.len() == lens.len() && back.iter().zip(lens).all(|(p, &n)| p.is_full(n))
+        };
+        assert!(full, "a contact list piece was not filled exactly");
+        // SAFETY: the pieces are disjoint and cover the first `total` slots of each vector,
+        // and every one came back full, i.e. with each of its slots written.
+        unsafe {
+            l.ids.set_len(total);
+            l.law.set_len(total);
+            l.state.set_len(total);
         }
-        next.out = vec![ContactOut::default(); next.ids.len()];
-        *self = next;
+        l
     }
 
     /// Keep the contacts whose body a maps to `Some(new_a)`, renumbering it; the order (and so
@@ -130,6 +204,98 @@ impl ContactList {
         self.ids.push(id);
         self.law.push(law);
         self.state.push(state);
+    }
+}
+
+/// One particle range's share of a rebuild's merge ([`ContactList::merge_parts`]).
+pub struct MergePart<'a> {
+    /// The range's new candidate pairs, sorted.
+    pub new: &'a [[u32; 2]],
+    /// The old contacts whose body a lies in the range ([`ContactList::spans`]).
+    pub old: Range<usize>,
+    /// How many contacts the range's merge keeps ([`ContactList::merged_len`]).
+    pub len: usize,
+}
+
+/// What a merge does next: take the old contact `k` of the span (`candidate`: the pair is
+/// among the new candidates too), or create a contact for a new pair.
+#[derive(Clone, Copy)]
+enum Step {
+    Old { k: usize, candidate: bool },
+    New([u32; 2]),
+}
+
+impl Step {
+    /// Whether the contact is in the merged list: every candidate, and an old contact that is
+    /// not one any more only if it is persistent (asked of `persistent` only then).
+    fn keeps(self, persistent: impl FnOnce(usize) -> bool) -> bool {
+        match self {
+            Step::Old { k, candidate } => candidate || persistent(k),
+            Step::New(_) => true,
+        }
+    }
+}
+
+/// The steps of merging the sorted candidate pairs `new` into the sorted old contacts `old`,
+/// in list order; a pair in both is the old contact (its state carries over).
+fn merge_walk(old: &[[u32; 2]], new: &[[u32; 2]], mut step: impl FnMut(Step)) {
+    let (mut i, mut j) = (0, 0);
+    loop {
+        let (take_old, take_new) = match (old.get(i), new.get(j)) {
+            (None, None) => break,
+            (Some(o), Some(n)) => (o <= n, o >= n),
+            (Some(_), None) => (true, false),
+            (None, Some(_)) => (false, true),
+        };
+        if take_old {
+            step(Step::Old {
+                k: i,
+                candidate: take_new,
+            });
+            i += 1;
+        } else {
+            step(Step::New(new[j]));
+        }
+        if take_new {
+            j += 1;
+        }
+    }
+}
+
+#[inline]
+fn persistent(laws: &[Law], law: u16, state: &ContactState) -> bool {
+    laws[law as usize].persistent(state)
+}
+
+/// Move a state out of the old list, leaving a plain one (no heap) in its slot.
+#[inline]
+fn take_state(s: &mut ContactState) -> ContactState {
+    std::mem::replace(s, ContactState::Linear(LinearState::default()))
+}
+
+/// Consecutive pieces of a new list's storage ([`ContactList::build_in_pieces`]), each filled
+/// by one thread.
+struct ListPiece<'a> {
+    ids: &'a mut [MaybeUninit<[u32; 2]>],
+    law: &'a mut [MaybeUninit<u16>],
+    state: &'a mut [MaybeUninit<ContactState>],
+    /// Slots written so far, from the first.
+    len: usize,
+}
+
+impl ListPiece<'_> {
+    /// Write the next contact; panics if the piece is full already.
+    #[inline]
+    fn push(&mut self, id: [u32; 2], law: u16, state: ContactState) {
+        let k = self.len;
+        self.ids[k].write(id);
+        self.law[k].write(law);
+        self.state[k].write(state);
+        self.len += 1;
+    }
+
+    fn is_full(&self, n: usize) -> bool {
+        self.len == n && self.ids.len() == n && self.law.len() == n && self.state.len() == n
     }
 }
 
