@@ -96,15 +96,22 @@ pub fn filled<T: Clone + Send + Sync>(x: T, n: usize, parallel: bool) -> Vec<T> 
     vec![x; n]
 }
 
-/// Drop a vector's items, on the threads when `parallel`: dropping a list of enum states
-/// reads every item's tag, a pass over the whole list.
-pub fn drop_vec<T: Send>(v: Vec<T>, parallel: bool) {
+/// Run `a` and `b` and return both results; at the same time when `parallel` (rayon's join:
+/// an idle thread takes `b`, or steals from `a`'s own parallel loops), so that a short pass
+/// that does not split, such as the wall contacts', does not leave the other threads idle.
+pub fn join<RA, RB>(
+    parallel: bool,
+    a: impl FnOnce() -> RA + Send,
+    b: impl FnOnce() -> RB + Send,
+) -> (RA, RB)
+where
+    RA: Send,
+    RB: Send,
+{
     #[cfg(feature = "parallel")]
-    if parallel && v.len() > CHUNK {
-        use rayon::prelude::*;
-        v.into_par_iter().with_min_len(CHUNK).for_each(drop);
-        return;
+    if parallel {
+        return rayon::join(a, b);
     }
     let _ = parallel;
-    drop(v);
+    (a(), b())
 }

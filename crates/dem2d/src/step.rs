@@ -1,13 +1,14 @@
 //! The time-step loop: neighbour-list rebuilds (Verlet criterion), the force pass, the fused
 //! gather and integration, walls and servos, energy tallies and the blow-up guard.
 
-use crate::contact::store::{Adjacency, MergePart};
+use crate::contact::store::{Adjacency, ContactList, MergePart};
 use crate::contact::{Law, Pair};
 use crate::error::{Error, Result};
 use crate::forces;
 use crate::grid::Grid;
 use crate::integrate::{integrate, store_resultants, StepParams};
-use crate::par::{map_items, CHUNK};
+use crate::par::{join, map_chunks2, map_items, CHUNK};
+use crate::walls::Wall;
 use crate::world::{TimeStep, World};
 
 /// Steps between two energy-growth checks (each costs one pass over particles and contacts).
@@ -278,37 +279,11 @@ impl World {
         Ok(())
     }
 
-    /// Per-particle translational and rotational stiffness sums over the candidate contacts.
-    fn stiffness_sums(&self) -> (Vec<f64>, Vec<f64>) {
-        let n = self.particles.len();
-        let (mut kt, mut kr) = (vec![0.0; n], vec![0.0; n]);
-        for i in 0..n {
-            let r = self.particles.r[i];
-            let pp = self
-                .adj
-                .pp
-                .of(i)
-                .iter()
-                .map(|&e| (&self.pp, e as usize / 2));
-            let pw = self
-                .adj
-                .pw
-                .of(i)
-                .iter()
-                .map(|&e| (&self.pw, e as usize / 2));
-            for (list, c) in pp.chain(pw) {
-                let law = &self.laws[list.law[c] as usize];
-                let (k, ks) = law.stiffness(&list.state[c]);
-                kt[i] += k;
-                kr[i] += ks * r * r + law.rotational_stiffness(&list.state[c]);
-            }
-        }
-        (kt, kr)
-    }
-
     /// The time step for the current candidate contacts (MODELS.md section 7): dt = safety *
     /// min over particles of min(sqrt(m / k_t), sqrt(I / k_r)). Under density scaling the
-    /// inertial masses are set so that this is 1.
+    /// inertial masses are set so that this is 1. Both go over the particles in chunks, on
+    /// the threads when they may: each particle's sums are its own, and a minimum is the same
+    /// in any order.
     fn update_timestep(&mut self) {
         let safety = match self.params.timestep {
             TimeStep::Fixed(dt) => {
@@ -317,28 +292,49 @@ impl World {
             }
             TimeStep::Auto { safety } => safety,
         };
-        let (kt, kr) = self.stiffness_sums();
+        let par = self.parallel();
         let p = &mut self.particles;
+        let k = Stiffness {
+            adj: &self.adj,
+            pp: &self.pp,
+            pw: &self.pw,
+            laws: &self.laws,
+            r: &p.r,
+        };
         if self.params.density_scaling {
             // sqrt(m' / k_t) * safety = 1  =>  m' = k_t / safety^2 (and likewise I').
-            for i in 0..p.len() {
-                if kt[i] > 0.0 {
-                    p.inv_m[i] = safety * safety / kt[i];
-                    p.inv_i[i] = safety * safety / kr[i].max(f64::MIN_POSITIVE);
+            map_chunks2(&mut p.inv_m, &mut p.inv_i, par, |start, inv_m, inv_i| {
+                for (j, (im, ii)) in inv_m.iter_mut().zip(inv_i).enumerate() {
+                    let (kt, kr) = k.of(start + j);
+                    if kt > 0.0 {
+                        *im = safety * safety / kt;
+                        *ii = safety * safety / kr.max(f64::MIN_POSITIVE);
+                    }
                 }
-            }
+            });
             self.dt = 1.0;
             return;
         }
-        let mut dt = f64::INFINITY;
-        for i in 0..p.len() {
-            if kt[i] > 0.0 {
-                dt = dt.min((1.0 / (p.inv_m[i] * kt[i])).sqrt());
+        let (inv_m, inv_i) = (&p.inv_m, &p.inv_i);
+        let n = p.len();
+        let ranges: Vec<_> = (0..n)
+            .step_by(CHUNK)
+            .map(|s| s..(s + CHUNK).min(n))
+            .collect();
+        let mins = map_items(ranges, par, |r| {
+            let mut dt = f64::INFINITY;
+            for i in r {
+                let (kt, kr) = k.of(i);
+                if kt > 0.0 {
+                    dt = dt.min((1.0 / (inv_m[i] * kt)).sqrt());
+                }
+                if kr > 0.0 {
+                    dt = dt.min((1.0 / (inv_i[i] * kr)).sqrt());
+                }
             }
-            if kr[i] > 0.0 {
-                dt = dt.min((1.0 / (p.inv_i[i] * kr[i])).sqrt());
-            }
-        }
+            dt
+        });
+        let mut dt = mins.into_iter().fold(f64::INFINITY, f64::min);
         if !dt.is_finite() {
             // Nothing near anything yet: use the stiffest law on the lightest particle, as if
             // it had one contact, so the first contacts to form are integrated stably.
@@ -390,15 +386,17 @@ impl World {
         let dt = self.dt;
         let par = self.parallel();
         let guard = self.params.guard_overlap;
-        let s1 = forces::particle_pairs(&mut self.pp, &self.particles, &self.laws, dt, guard, par);
-        let s2 = forces::particle_walls(
+        let (pp, pw, p, laws, walls) = (
+            &mut self.pp,
             &mut self.pw,
             &self.particles,
-            &self.walls,
             &self.laws,
-            dt,
-            guard,
+            &self.walls,
+        );
+        let (s1, s2) = join(
             par,
+            || forces::particle_pairs(pp, p, laws, dt, guard, par),
+            || forces::particle_walls(pw, p, walls, laws, dt, guard, par),
         );
         self.active = [s1.active, s2.active];
         // The smooth joint's mobilised start: each such law's mean mobilisation for the next pass
@@ -426,32 +424,16 @@ impl World {
             ));
         }
 
-        // Wall reactions, in the fixed order of the wall contact list.
-        for w in &mut self.walls {
-            w.force = [0.0, 0.0];
-            w.stiffness_sum = 0.0;
-        }
-        for (c, id) in self.pw.ids.iter().enumerate() {
-            let w = &mut self.walls[id[0] as usize];
-            let o = self.pw.out[c].half(0); // the wall's half: reaction on the wall
-            w.force[0] += o.f[0];
-            w.force[1] += o.f[1];
-            let law: &Law = &self.laws[self.pw.law[c] as usize];
-            let st = &self.pw.state[c];
-            if law.active(st) {
-                let (kt, ks) = law.stiffness(st);
-                w.stiffness_sum += kt - ks;
-            }
-        }
-
+        // The wall reactions do not depend on the integration (nor it on them).
         let sp = self.step_params(store_forces);
-        let si = integrate(
-            &mut self.particles,
-            &self.adj,
-            &self.pp.out,
-            &self.pw.out,
-            sp,
+        let (walls, laws, pw) = (&mut self.walls, &self.laws, &self.pw);
+        let (si, ()) = join(
             par,
+            || {
+                let (pp, pw) = (&self.pp.out, &self.pw.out);
+                integrate(&mut self.particles, &self.adj, pp, pw, sp, par)
+            },
+            || wall_reactions(walls, pw, laws),
         );
         if let Some(i) = si.nonfinite {
             return Err(self.unstable(
@@ -495,6 +477,54 @@ impl World {
             step: self.step,
             detail,
             cause: cause.to_string(),
+        }
+    }
+}
+
+/// What a particle's stiffness sums read: its candidate contacts, their laws and its radius.
+struct Stiffness<'a> {
+    adj: &'a Adjacency,
+    pp: &'a ContactList,
+    pw: &'a ContactList,
+    laws: &'a [Law],
+    r: &'a [f64],
+}
+
+impl Stiffness<'_> {
+    /// Particle i's translational and rotational stiffness sums over its candidate contacts,
+    /// in its adjacency order (particle pairs, then walls).
+    fn of(&self, i: usize) -> (f64, f64) {
+        let r = self.r[i];
+        let pp = self.adj.pp.of(i).iter().map(|&e| (self.pp, e as usize / 2));
+        let pw = self.adj.pw.of(i).iter().map(|&e| (self.pw, e as usize / 2));
+        let (mut kt, mut kr) = (0.0, 0.0);
+        for (list, c) in pp.chain(pw) {
+            let law = &self.laws[list.law[c] as usize];
+            let (k, ks) = law.stiffness(&list.state[c]);
+            kt += k;
+            kr += ks * r * r + law.rotational_stiffness(&list.state[c]);
+        }
+        (kt, kr)
+    }
+}
+
+/// Each wall's reaction force and the stiffness of its active contacts, summed in the fixed
+/// order of the wall contact list.
+fn wall_reactions(walls: &mut [Wall], pw: &ContactList, laws: &[Law]) {
+    for w in walls.iter_mut() {
+        w.force = [0.0, 0.0];
+        w.stiffness_sum = 0.0;
+    }
+    for (c, id) in pw.ids.iter().enumerate() {
+        let w = &mut walls[id[0] as usize];
+        let o = pw.out[c].half(0); // the wall's half: reaction on the wall
+        w.force[0] += o.f[0];
+        w.force[1] += o.f[1];
+        let law: &Law = &laws[pw.law[c] as usize];
+        let st = &pw.state[c];
+        if law.active(st) {
+            let (kt, ks) = law.stiffness(st);
+            w.stiffness_sum += kt - ks;
         }
     }
 }

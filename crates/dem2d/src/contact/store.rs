@@ -10,7 +10,7 @@ use std::mem::MaybeUninit;
 use std::ops::Range;
 
 use crate::contact::{ContactState, Law, LinearState};
-use crate::par::{drop_vec, filled, map_items, split_spans};
+use crate::par::{filled, map_items, split_spans};
 
 /// What one contact does to one of its bodies this step: force (N/m) and moment (N m/m),
 /// lever arm included. A view of one side of a [`ContactOut`].
@@ -124,8 +124,11 @@ impl ContactList {
                 let (ids, law) = (&old_ids[part.old.clone()], &old_law[part.old]);
                 merge_walk(ids, part.new, |step| match step {
                     Step::Old { k, .. } => {
-                        if step.keeps(|k| persistent(laws, law[k], &state[k])) {
-                            piece.push(ids[k], law[k], take_state(&mut state[k]));
+                        // Every old state leaves its slot, kept or dropped here, so that the
+                        // old list holds only placeholders afterwards.
+                        let s = take_state(&mut state[k]);
+                        if step.keeps(|_| persistent(laws, law[k], &s)) {
+                            piece.push(ids[k], law[k], s);
                         }
                     }
                     Step::New(id) => {
@@ -136,7 +139,10 @@ impl ContactList {
                 piece
             })
         });
-        drop_vec(old.state, parallel);
+        // SAFETY: a zero length only forgets items. The parts' merges took every state out of
+        // the spans, which cover the list, so what is forgotten is placeholders that own
+        // nothing; freeing the buffer without its drop pass saves a read of the whole list.
+        unsafe { old.state.set_len(0) };
         next.out = filled(ContactOut::default(), next.len(), parallel);
         *self = next;
     }
@@ -267,7 +273,7 @@ fn persistent(laws: &[Law], law: u16, state: &ContactState) -> bool {
     laws[law as usize].persistent(state)
 }
 
-/// Move a state out of the old list, leaving a plain one (no heap) in its slot.
+/// Move a state out of the old list, leaving a placeholder that owns no heap memory.
 #[inline]
 fn take_state(s: &mut ContactState) -> ContactState {
     std::mem::replace(s, ContactState::Linear(LinearState::default()))
