@@ -56,7 +56,6 @@ impl World {
         if self.particles.is_empty() {
             return Err(Error::invalid("world", "no particles to cycle"));
         }
-        self.ensure_adjacency();
         let p = &self.particles;
         self.applied_loads = p.ax.iter().chain(&p.ay).chain(&p.am).any(|&v| v != 0.0);
         #[cfg(feature = "parallel")]
@@ -78,6 +77,8 @@ impl World {
     }
 
     fn run_steps(&mut self, n: u64) -> Result<()> {
+        // Here rather than in `cycle`, so that its parallel part runs on this world's pool.
+        self.ensure_adjacency();
         // Energy-growth guard: every ENERGY_CHECK steps the energy books are compared with the
         // state at the start of this call. Energy appearing with no work to account for it is
         // the mark of an integration instability that the overlap guard cannot see (e.g. a
@@ -136,7 +137,7 @@ impl World {
 
     fn ensure_adjacency(&mut self) {
         if !self.adj.is_for(self.particles.len()) {
-            self.adj = Adjacency::build(self.particles.len(), &self.pp, &self.pw);
+            self.adj = Adjacency::build(self.particles.len(), &self.pp, &self.pw, self.parallel());
         }
     }
 
@@ -255,7 +256,7 @@ impl World {
         self.rebuilds += 1;
         // The old rows go first, so that the peak memory holds one set.
         self.adj = Adjacency::default();
-        self.adj = Adjacency::build(self.particles.len(), &self.pp, &self.pw);
+        self.adj = Adjacency::build(self.particles.len(), &self.pp, &self.pw, self.parallel());
         self.update_timestep();
         Ok(())
     }

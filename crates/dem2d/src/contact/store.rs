@@ -10,7 +10,7 @@ use std::mem::MaybeUninit;
 use std::ops::Range;
 
 use crate::contact::{ContactState, Law, LinearState};
-use crate::par::{filled, map_items, split_spans};
+use crate::par::{filled, map_chunks2, map_items, split_spans};
 
 /// What one contact does to one of its bodies this step: force (N/m) and moment (N m/m),
 /// lever arm included. A view of one side of a [`ContactOut`].
@@ -398,7 +398,15 @@ impl Csr {
 }
 
 impl Adjacency {
-    pub fn build(n_particles: usize, pp: &ContactList, pw: &ContactList) -> Adjacency {
+    /// The rows of the lists `pp` and `pw`, sorted by (a, b). The heads are filled by chunks
+    /// of particles, on the threads when `parallel` (each particle's head is its own); the
+    /// rows themselves are a transposition of the list, done in one serial pass.
+    pub fn build(
+        n_particles: usize,
+        pp: &ContactList,
+        pw: &ContactList,
+        parallel: bool,
+    ) -> Adjacency {
         let pp_items = pp.ids.iter().enumerate().flat_map(|(c, id)| {
             let c = c as u32;
             [(id[0], 2 * c), (id[1], 2 * c + 1)]
@@ -411,25 +419,16 @@ impl Adjacency {
         let pp = Csr::build(n_particles, 2 * pp.len(), pp_items);
         let mut pp_head = vec![[PAD; 2 * HALF_ROW]; n_particles];
         let mut pp_rest = vec![0u32; n_particles];
-        for (i, (head, rest)) in pp_head.iter_mut().zip(&mut pp_rest).enumerate() {
-            let row = pp.of(i);
-            let nb = row.iter().take_while(|&&e| e & 1 == 1).count();
-            let (b, a) = row.split_at(nb);
-            // Side b then side a, each short enough: the head sums it all. (A row with a
-            // side-b half after a side-a one, which a sorted list never has, is summed
-            // entry by entry too.)
-            if b.len() <= HALF_ROW && a.len() <= HALF_ROW && a.iter().all(|&e| e & 1 == 0) {
-                for (slot, &e) in head.iter_mut().zip(b) {
-                    *slot = e >> 1;
+        map_chunks2(
+            &mut pp_head,
+            &mut pp_rest,
+            parallel,
+            |start, heads, rests| {
+                for (k, (head, rest)) in heads.iter_mut().zip(rests).enumerate() {
+                    *rest = fill_head(&pp, start + k, head);
                 }
-                for (slot, &e) in head[HALF_ROW..].iter_mut().zip(a) {
-                    *slot = e >> 1;
-                }
-                *rest = pp.start[i + 1];
-            } else {
-                *rest = pp.start[i];
-            }
-        }
+            },
+        );
         Adjacency {
             pp,
             pw: Csr::build(n_particles, 2 * pw.len(), pw_items),
@@ -455,6 +454,27 @@ impl Adjacency {
         assert_eq!(self.pp.start.len(), self.pw.start.len());
         assert_eq!(self.pp_rest.len() + 1, self.pp.start.len());
         Gather { adj: self, pp, pw }
+    }
+}
+
+/// Fill particle i's head from its row of `pp` if the head can hold the row, and return where
+/// the row's entry-by-entry part starts: the row's end if the head holds it, its start if not.
+fn fill_head(pp: &Csr, i: usize, head: &mut [u32; 2 * HALF_ROW]) -> u32 {
+    let row = pp.of(i);
+    let nb = row.iter().take_while(|&&e| e & 1 == 1).count();
+    let (b, a) = row.split_at(nb);
+    // Side b then side a, each short enough: the head sums it all. (A row with a side-b half
+    // after a side-a one, which a sorted list never has, is summed entry by entry too.)
+    if b.len() <= HALF_ROW && a.len() <= HALF_ROW && a.iter().all(|&e| e & 1 == 0) {
+        for (slot, &e) in head.iter_mut().zip(b) {
+            *slot = e >> 1;
+        }
+        for (slot, &e) in head[HALF_ROW..].iter_mut().zip(a) {
+            *slot = e >> 1;
+        }
+        pp.start[i + 1]
+    } else {
+        pp.start[i]
     }
 }
 
@@ -570,7 +590,7 @@ mod tests {
         pairs.dedup();
         let walls: Vec<[u32; 2]> = (0..n - 1).step_by(4).map(|b| [b % 3, b]).collect();
         let (pp, pw) = (list(pairs, &mut rng), list(walls, &mut rng));
-        let adj = Adjacency::build(n as usize, &pp, &pw);
+        let adj = Adjacency::build(n as usize, &pp, &pw, false);
         // Both kinds of rows are there: summed by the head, and entry by entry.
         let by_head = (0..n as usize).filter(|&i| adj.pp_rest[i] == adj.pp.start[i + 1]);
         assert!(by_head.count() > n as usize / 2);
@@ -608,5 +628,126 @@ mod tests {
         }
         let empty = g.sum(n as usize - 1, [-0.0; 3]);
         assert!(empty.iter().all(|x| x.to_bits() == (-0.0f64).to_bits()));
+    }
+
+    /// The merge by parts (particle ranges, on threads) must give the list one merge of the
+    /// whole gives, state for state: every new pair (carrying the old state where there was
+    /// one) and the old contacts that are not candidates any more only where persistent.
+    #[test]
+    fn merge_by_parts_is_one_merge() {
+        let n = 300usize;
+        let mut rng = Pcg64::seed_from_u64(11);
+        let pairs = |k: usize, rng: &mut Pcg64| {
+            let mut v: Vec<[u32; 2]> = (0..k)
+                .map(|_| {
+                    let a = rng.random_range(0..n as u32 - 8);
+                    [a, a + rng.random_range(1..8)]
+                })
+                .collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        let laws = [
+            Law::from_params("linear", &[("kn".into(), 1e6)]).unwrap(),
+            Law::from_params(
+                "linear_pbond",
+                &[
+                    ("kn".into(), 1e6),
+                    ("pb_kn".into(), 1e9),
+                    ("pb_ten".into(), 1e6),
+                    ("pb_coh".into(), 1e6),
+                ],
+            )
+            .unwrap(),
+        ];
+        // Old contacts: linear ones, bonded ones (persistent) and unbonded ones, each state
+        // marked by its contact's number.
+        let mut old = ContactList::default();
+        for (c, id) in pairs(600, &mut rng).into_iter().enumerate() {
+            let lin = LinearState {
+                kn: c as f64,
+                ..LinearState::default()
+            };
+            let (law, state) = match rng.random_range(0..3) {
+                0 => (0, ContactState::Linear(lin)),
+                k => (
+                    1,
+                    ContactState::ParallelBond(crate::contact::ParallelBondState {
+                        lin,
+                        bond: (k == 1).then(Box::default),
+                    }),
+                ),
+            };
+            old.push(id, law, state);
+            old.out.push(ContactOut::default());
+        }
+        let new = pairs(600, &mut rng);
+        let create = |[a, b]: [u32; 2]| {
+            let kn = -f64::from(a * 1000 + b);
+            let lin = LinearState {
+                kn,
+                ..LinearState::default()
+            };
+            (0, ContactState::Linear(lin))
+        };
+        let merge = |chunk: usize, parallel: bool| {
+            let mut list = old.clone();
+            let ranges: Vec<_> = (0..n)
+                .step_by(chunk)
+                .map(|s| s..(s + chunk).min(n))
+                .collect();
+            let spans = list.spans(&ranges);
+            let news: Vec<&[[u32; 2]]> = ranges
+                .iter()
+                .map(|r| {
+                    let lo = new.partition_point(|id| (id[0] as usize) < r.start);
+                    let hi = new.partition_point(|id| (id[0] as usize) < r.end);
+                    &new[lo..hi]
+                })
+                .collect();
+            let parts = news
+                .into_iter()
+                .zip(spans)
+                .map(|(new, old)| MergePart {
+                    new,
+                    len: list.merged_len(old.clone(), new, &laws),
+                    old,
+                })
+                .collect();
+            list.merge_parts(parts, &laws, parallel, create);
+            list
+        };
+        let whole = merge(n, false);
+        let show = |l: &ContactList| format!("{:?} {:?} {:?} {:?}", l.ids, l.law, l.state, l.out);
+        for (chunk, parallel) in [(37, false), (37, true), (1, true), (64, true)] {
+            assert_eq!(
+                show(&merge(chunk, parallel)),
+                show(&whole),
+                "chunks of {chunk}"
+            );
+        }
+        // And the whole merge is the one described above.
+        let mut want: Vec<[u32; 2]> = new.clone();
+        for (c, id) in old.ids.iter().enumerate() {
+            if laws[old.law[c] as usize].persistent(&old.state[c]) {
+                want.push(*id);
+            }
+        }
+        want.sort_unstable();
+        want.dedup();
+        assert_eq!(whole.ids, want);
+        for (c, id) in whole.ids.iter().enumerate() {
+            let kn = match &whole.state[c] {
+                ContactState::Linear(s) => s.kn,
+                ContactState::ParallelBond(s) => s.lin.kn,
+                ContactState::SmoothJoint(_) => unreachable!(),
+            };
+            match old.ids.binary_search(id) {
+                Ok(o) => assert_eq!((kn, whole.law[c]), (o as f64, old.law[o])),
+                Err(_) => assert_eq!((kn, whole.law[c]), (-f64::from(id[0] * 1000 + id[1]), 0)),
+            }
+        }
+        assert_eq!(whole.out.len(), whole.len());
     }
 }

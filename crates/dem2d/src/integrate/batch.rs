@@ -337,7 +337,7 @@ mod tests {
         };
         for seed in 0..10 {
             let (p0, pp, pw) = case(seed);
-            let adj = Adjacency::build(p0.len(), &pp, &pw);
+            let adj = Adjacency::build(p0.len(), &pp, &pw, false);
             assert!((0..p0.len()).any(|i| adj.pp.of(i).len() > 8), "a long row");
             let gather = adj.gather(&pp.out, &pw.out);
             // 0: the scalar loop; 1: the batch path as dispatched; 2: its x86-64 baseline
