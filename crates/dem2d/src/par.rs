@@ -82,8 +82,8 @@ pub fn split_spans<T>(
     out
 }
 
-/// `n` copies of `x`, written by the threads when `parallel` (a serial fill of a rebuild's
-/// contact outputs, a few MB, costs about as much as a plain step's integration of a chunk).
+/// `n` copies of `x`, written by the threads when `parallel` (a rebuild's zeroed contact
+/// outputs are a few MB: about 0.4 ms to write on one thread at 50k discs).
 pub fn filled<T: Clone + Send + Sync>(x: T, n: usize, parallel: bool) -> Vec<T> {
     #[cfg(feature = "parallel")]
     if parallel && n > CHUNK {

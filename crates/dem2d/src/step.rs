@@ -170,7 +170,8 @@ impl World {
         let r_max = p.max_radius();
         let grid = Grid::build(p, 2.0 * r_max + margin);
         let n = p.len();
-        let ranges: Vec<_> = (0..n)
+        // At least one range, so that the old list's spans cover it even with no particles.
+        let ranges: Vec<_> = (0..n.max(1))
             .step_by(CHUNK)
             .map(|s| s..(s + CHUNK).min(n))
             .collect();

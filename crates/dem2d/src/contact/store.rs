@@ -4,10 +4,10 @@
 //! by a merge of the two sorted lists, and persistent (bonded) contacts are kept even when their
 //! bodies have moved apart.
 
-use serde::{Deserialize, Serialize};
-
 use std::mem::MaybeUninit;
 use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
 
 use crate::contact::{ContactState, Law, LinearState};
 use crate::par::{filled, map_chunks2, map_items, split_spans};
@@ -115,6 +115,7 @@ impl ContactList {
         // are freed here and the new ones made once the old list is gone, so that the merge's
         // peak holds one copy.
         drop(std::mem::take(&mut old.out));
+        debug_assert_eq!(parts.last().map_or(0, |p| p.old.end), old.len());
         let lens: Vec<usize> = parts.iter().map(|p| p.len).collect();
         let (old_ids, old_law) = (&old.ids, &old.law);
         let states = split_spans(&mut old.state, parts.iter().map(|p| p.old.clone()));
@@ -139,9 +140,10 @@ impl ContactList {
                 piece
             })
         });
-        // SAFETY: a zero length only forgets items. The parts' merges took every state out of
-        // the spans, which cover the list, so what is forgotten is placeholders that own
-        // nothing; freeing the buffer without its drop pass saves a read of the whole list.
+        // SAFETY: a zero length only forgets items (the worst a mistake here could do is leak).
+        // The parts' merges took every state out of their spans, which cover the list, so
+        // what is forgotten is placeholders that own nothing; freeing the buffer without its
+        // drop pass saves a read of the whole list.
         unsafe { old.state.set_len(0) };
         next.out = filled(ContactOut::default(), next.len(), parallel);
         *self = next;
@@ -398,9 +400,9 @@ impl Csr {
 }
 
 impl Adjacency {
-    /// The rows of the lists `pp` and `pw`, sorted by (a, b). The heads are filled by chunks
-    /// of particles, on the threads when `parallel` (each particle's head is its own); the
-    /// rows themselves are a transposition of the list, done in one serial pass.
+    /// The rows of the lists `pp` and `pw`. The rows are a transposition of the lists, done
+    /// in one serial pass; the heads are filled by chunks of particles, on the threads when
+    /// `parallel` (each particle's head is its own).
     pub fn build(
         n_particles: usize,
         pp: &ContactList,
@@ -417,7 +419,7 @@ impl Adjacency {
             .enumerate()
             .map(|(c, id)| (id[1], 2 * c as u32 + 1));
         let pp = Csr::build(n_particles, 2 * pp.len(), pp_items);
-        let mut pp_head = vec![[PAD; 2 * HALF_ROW]; n_particles];
+        let mut pp_head = filled([PAD; 2 * HALF_ROW], n_particles, parallel);
         let mut pp_rest = vec![0u32; n_particles];
         map_chunks2(
             &mut pp_head,
