@@ -63,3 +63,55 @@ pub fn split_mut<T>(mut s: &mut [T]) -> Vec<&mut [T]> {
     out.push(s);
     out
 }
+
+/// Split a mutable slice into the consecutive `spans` (from its start; the last may end short
+/// of the slice's end, the rest is left out).
+pub fn split_spans<T>(
+    mut s: &mut [T],
+    spans: impl Iterator<Item = std::ops::Range<usize>>,
+) -> Vec<&mut [T]> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    for r in spans {
+        debug_assert_eq!(r.start, at);
+        let (head, tail) = std::mem::take(&mut s).split_at_mut(r.len());
+        out.push(head);
+        s = tail;
+        at = r.end;
+    }
+    out
+}
+
+/// `n` copies of `x`, written by the threads when `parallel` (a rebuild's zeroed contact
+/// outputs are a few MB: about 0.4 ms to write on one thread at 50k discs).
+pub fn filled<T: Clone + Send + Sync>(x: T, n: usize, parallel: bool) -> Vec<T> {
+    #[cfg(feature = "parallel")]
+    if parallel && n > CHUNK {
+        use rayon::prelude::*;
+        let mut v = Vec::with_capacity(n);
+        v.par_extend(rayon::iter::repeat_n(x, n).with_min_len(CHUNK));
+        return v;
+    }
+    let _ = parallel;
+    vec![x; n]
+}
+
+/// Run `a` and `b` and return both results; at the same time when `parallel` (rayon's join:
+/// an idle thread takes `b`, or steals from `a`'s own parallel loops), so that a short pass
+/// that does not split, such as the wall contacts', does not leave the other threads idle.
+pub fn join<RA, RB>(
+    parallel: bool,
+    a: impl FnOnce() -> RA + Send,
+    b: impl FnOnce() -> RB + Send,
+) -> (RA, RB)
+where
+    RA: Send,
+    RB: Send,
+{
+    #[cfg(feature = "parallel")]
+    if parallel {
+        return rayon::join(a, b);
+    }
+    let _ = parallel;
+    (a(), b())
+}
