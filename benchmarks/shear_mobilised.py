@@ -18,49 +18,14 @@ import numpy as np
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "lab"))
-from shear_configs import config  # noqa: E402
+from shear_configs import config, mortar_config  # noqa: E402
 
 from jointlab.lab.shear import run_shear  # noqa: E402
 
-MORTAR = {
-    "emod": "5.2 GPa",
-    "kratio": 1.4,
-    "fric": 0.6,
-    "pb_emod": "5.2 GPa",
-    "pb_kratio": 1.4,
-    "pb_ten": "21.8 MPa",
-    "pb_coh": "21.8 MPa",
-    "pb_fa": 0,
-}
-MEAN_DIAMETER = 1.1e-3
-
 
 def planar(stress: float, start: str, ks: str, closure: str):
-    law = {
-        "sj_bb_kini": "6 GPa/m",
-        "sj_bb_vm": "0.397 mm",
-        "sj_bb_kwall": "100 GPa/m",
-        "sj_bb_dmax": "0.3 mm",
-        "sj_ks": ks,
-        "sj_fric": 0.7,
-        "sj_closure": closure,
-        "sj_shear_start": start,
-    }
-    return config(
-        threads=2,
-        specimen={
-            "width": "40 mm",
-            "height": "16 mm",
-            "r_min": "0.5 mm",
-            "r_max": "0.6 mm",
-            "isotropic_stress": "0.34 MPa",
-        },
-        material=MORTAR,
-        joint={"method": "shear_box", "side_checking": True, "law": law},
-        box={"moving": "upper"},
-        normal={"stress": stress},
-        shearing={"displacement": 10 * MEAN_DIAMETER, "inertial_number": 1e-4, "circles": 0},
-    ), 0.7
+    law = {"sj_ks": ks, "sj_closure": closure, "sj_shear_start": start}
+    return mortar_config(law, stress=stress), 0.7
 
 
 def sawtooth(start: str, closure: str):

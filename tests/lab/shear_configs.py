@@ -35,3 +35,57 @@ def config(**sections) -> ShearConfig:
         else:
             data[key] = value
     return ShearConfig.model_validate(data)
+
+
+# Paper 002's planar mortar joint at 7 MPa (20% of the mortar's UCS, its Fig. 2): Table 1's rock
+# (E 5.2 GPa, kn/ks 1.4, friction 0.6, bonds 21.8 MPa) with discs twice its size (0.5-0.6 mm,
+# ~560 discs: the test must stay short) and the improved joint: Table 4's Barton-Bandis closure
+# with its maximum closure, in the geometric closure mode.
+MORTAR = {
+    "emod": "5.2 GPa",
+    "kratio": 1.4,
+    "fric": 0.6,
+    "pb_emod": "5.2 GPa",
+    "pb_kratio": 1.4,
+    "pb_ten": "21.8 MPa",
+    "pb_coh": "21.8 MPa",
+    "pb_fa": 0,
+}
+IMPROVED_SJ = {
+    "sj_bb_kini": "6 GPa/m",
+    "sj_bb_vm": "0.397 mm",
+    "sj_bb_kwall": "100 GPa/m",
+    "sj_bb_dmax": "0.3 mm",
+    "sj_ks": "4.5 GPa/m",
+    "sj_fric": 0.7,
+    "sj_closure": "geometric",
+}
+MU_SIGMA = 0.7 * 7e6
+MEAN_DIAMETER = 1.1e-3
+
+
+def mortar_config(
+    law: dict | None = None, *, checking: bool = True, stress: float = 7e6
+) -> ShearConfig:
+    """The planar mortar joint above (shear box genesis, the upper block moving) sheared by ten
+    mean diameters (issue 5) at I = 1e-4, which keeps a run near a minute; ``law`` updates
+    IMPROVED_SJ."""
+    return config(
+        threads=2,
+        specimen={
+            "width": "40 mm",
+            "height": "16 mm",
+            "r_min": "0.5 mm",
+            "r_max": "0.6 mm",
+            "isotropic_stress": "0.34 MPa",  # 1% of the mortar's UCS (paper 002, step 3)
+        },
+        material=MORTAR,
+        joint={
+            "method": "shear_box",
+            "side_checking": checking,
+            "law": {**IMPROVED_SJ, **(law or {})},
+        },
+        box={"moving": "upper"},
+        normal={"stress": stress},
+        shearing={"displacement": 10 * MEAN_DIAMETER, "inertial_number": 1e-4, "circles": 0},
+    )

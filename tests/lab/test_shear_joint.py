@@ -4,7 +4,7 @@ sizes (paper 002: a ratio of mean radii above 2.3) steady the number of contacts
 import numpy as np
 import pandas as pd
 import pytest
-from shear_configs import config
+from shear_configs import MEAN_DIAMETER, MU_SIGMA, config, mortar_config
 
 from jointlab.lab.shear import run_shear
 from jointlab.results.vtk import read_pvd, read_vtp
@@ -67,51 +67,8 @@ def test_non_unified_sizes_steady_the_contacts_across(tmp_path):
     )
 
 
-# Paper 002's planar mortar joint at 7 MPa (20% of the mortar's UCS, its Fig. 2): Table 1's rock
-# (E 5.2 GPa, kn/ks 1.4, friction 0.6, bonds 21.8 MPa) with discs twice its size (0.5-0.6 mm,
-# ~560 discs: the test must stay short) and the improved joint: Table 4's Barton-Bandis closure
-# with its maximum closure, in the geometric closure mode.
-MORTAR = {
-    "emod": "5.2 GPa",
-    "kratio": 1.4,
-    "fric": 0.6,
-    "pb_emod": "5.2 GPa",
-    "pb_kratio": 1.4,
-    "pb_ten": "21.8 MPa",
-    "pb_coh": "21.8 MPa",
-    "pb_fa": 0,
-}
-IMPROVED_SJ = {
-    "sj_bb_kini": "6 GPa/m",
-    "sj_bb_vm": "0.397 mm",
-    "sj_bb_kwall": "100 GPa/m",
-    "sj_bb_dmax": "0.3 mm",
-    "sj_ks": "4.5 GPa/m",
-    "sj_fric": 0.7,
-    "sj_closure": "geometric",
-}
-MU_SIGMA = 0.7 * 7e6
-MEAN_DIAMETER = 1.1e-3
-
-
 def mortar_run(tmp_path, name, checking: bool):
-    cfg = config(
-        threads=2,
-        specimen={
-            "width": "40 mm",
-            "height": "16 mm",
-            "r_min": "0.5 mm",
-            "r_max": "0.6 mm",
-            "isotropic_stress": "0.34 MPa",  # 1% of the mortar's UCS (paper 002, step 3)
-        },
-        material=MORTAR,
-        joint={"method": "shear_box", "side_checking": checking, "law": IMPROVED_SJ},
-        box={"moving": "upper"},
-        normal={"stress": "7 MPa"},
-        # Ten mean diameters (issue 5); I = 1e-4 keeps each run under a minute.
-        shearing={"displacement": 10 * MEAN_DIAMETER, "inertial_number": 1e-4, "circles": 0},
-    )
-    summary = run_shear(cfg, tmp_path / name, progress=False)
+    summary = run_shear(mortar_config(checking=checking), tmp_path / name, progress=False)
     return summary, pd.read_csv(tmp_path / name / "history.csv"), tmp_path / name
 
 

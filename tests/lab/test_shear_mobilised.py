@@ -5,8 +5,7 @@ still without interlocking."""
 
 import pandas as pd
 import pytest
-from shear_configs import config
-from test_shear_joint import IMPROVED_SJ, MEAN_DIAMETER, MORTAR, MU_SIGMA
+from shear_configs import MEAN_DIAMETER, MU_SIGMA, mortar_config
 
 from jointlab.lab.shear import run_shear
 
@@ -14,24 +13,7 @@ from jointlab.lab.shear import run_shear
 @pytest.fixture(scope="module")
 def mobilised(tmp_path_factory):
     out = tmp_path_factory.mktemp("mobilised") / "run"
-    cfg = config(
-        threads=2,
-        specimen={
-            "width": "40 mm",
-            "height": "16 mm",
-            "r_min": "0.5 mm",
-            "r_max": "0.6 mm",
-            "isotropic_stress": "0.34 MPa",
-        },
-        material=MORTAR,
-        joint={
-            "method": "shear_box",
-            "law": {**IMPROVED_SJ, "sj_shear_start": "mobilised"},
-        },
-        box={"moving": "upper"},
-        normal={"stress": "7 MPa"},
-        shearing={"displacement": 10 * MEAN_DIAMETER, "inertial_number": 1e-4, "circles": 0},
-    )
+    cfg = mortar_config({"sj_shear_start": "mobilised"})
     summary = run_shear(cfg, out, progress=False)
     return summary, pd.read_csv(out / "history.csv")
 
