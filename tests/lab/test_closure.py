@@ -285,15 +285,15 @@ def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
     s, d = load.joint_normal_stress_pa.to_numpy(), load.joint_closure_m.to_numpy()
     # The contacts' k_ini and V_m are fitted so that this joint's rigid-block sum follows the
     # set hyperbola (its 15 gap pairs that close as it loads included). Measured: micro k_ini
-    # 5.15 GPa/m and V_m 0.420 mm (-14%, +6% from the set 6 GPa/m, 0.397 mm: the softer start
+    # 5.17 GPa/m and V_m 0.420 mm (-14%, +6% from the set 6 GPa/m, 0.397 mm: the softer start
     # makes up for the pairs that join in, the larger V_m for their stiffening), the fit's own
-    # largest difference 1.26%.
+    # largest difference 1.29%.
     assert summary["calibrated_joint"] is True
     assert 0.7 * 6e9 < summary["micro_sj_bb_kini_pa_per_m"] < 6e9
     assert 0.397e-3 < summary["micro_sj_bb_vm_m"] < 1.3 * 0.397e-3
     assert abs(summary["calibration_max_deviation_fraction"]) < 0.02
     # The issue's check, met this way: the measured closure is within 3% of the set law's over
-    # the loaded range (measured +1.96% at most: the fit's 1.26% plus the 0.86% by which the
+    # the loaded range (measured +1.70% at most: the fit's 1.29% plus the 0.87% by which the
     # rock's local compression makes the joint more compliant than rigid blocks).
     m = s >= COMPARE_FROM * s.max()
     ratio = d[m] / (law_closure(LAW, s[m]) - law_closure(LAW, summary["seated_normal_stress_pa"]))
@@ -303,7 +303,7 @@ def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
     )
     assert abs(summary["rigid_block_max_deviation_fraction"]) < TOL
     # Below 10% of the peak the calibrated joint is softer than the set law: its initial
-    # stiffness is the micro k_ini's share, not k_ini (measured 5.23 GPa/m).
+    # stiffness is the micro k_ini's share, not k_ini (measured 5.24 GPa/m).
     assert summary["initial_normal_stiffness_pa_per_m"] < 6e9
     assert h.joint_closure_m.max() <= 0.3e-3 and h.engine_max_closure_m.max() <= 0.3e-3
 

@@ -25,6 +25,8 @@ deformation is what the closure gauge (:mod:`jointlab.lab.joint_gauge`) removes.
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from jointlab.errors import JointlabError
@@ -126,6 +128,13 @@ class RigidBlockClosure:
         self.loaded = loaded
         self.pairs = np.column_stack([a, b])
 
+    def with_law(self, law: SmoothJointConfig) -> RigidBlockClosure:
+        """The same pairs, where they stand now, under another closure law (the pairs' current
+        closures, read when this sum was built, stay as they are)."""
+        out = copy.copy(self)
+        out.law = law
+        return out
+
     @property
     def area_fraction(self) -> float:
         """phi = sum A_i c_i / L over the pairs in contact at the start."""
@@ -203,9 +212,12 @@ def calibrate_micro_law(
             )
         )
 
+    # The pairs, and the closures the seated ones carry (read through the set law that gave
+    # them their forces), are found once; each trial law only changes what they carry.
+    pairs = RigidBlockClosure(world, polyline, upper, law, length, section_scale)
+
     def residual(p: np.ndarray) -> np.ndarray:
-        rb = RigidBlockClosure(world, polyline, upper, micro(p), length, section_scale)
-        return rb.closure(s) / want - 1.0
+        return pairs.with_law(micro(p)).closure(s) / want - 1.0
 
     p = np.zeros(2)
     r = residual(p)
