@@ -7,6 +7,15 @@
 /// threads on 10^4..10^6 items.
 pub const CHUNK: usize = 2048;
 
+/// The index ranges of the chunks of `n` items, in order; one empty range when `n` is 0, so
+/// that a loop over them always has a first chunk to own what lies before any item.
+pub fn chunk_ranges(n: usize) -> Vec<std::ops::Range<usize>> {
+    (0..n.max(1))
+        .step_by(CHUNK)
+        .map(|s| s..(s + CHUNK).min(n))
+        .collect()
+}
+
 /// Run `f(first_index, chunk_a, chunk_b)` over matching chunks of two equal-length slices and
 /// return the per-chunk results in order.
 pub fn map_chunks2<A, B, R, F>(a: &mut [A], b: &mut [B], parallel: bool, f: F) -> Vec<R>

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::forces;
 use crate::grid::Grid;
 use crate::integrate::{integrate, store_resultants, StepParams};
-use crate::par::{join, map_chunks2, map_items, CHUNK};
+use crate::par::{chunk_ranges, join, map_chunks2, map_items};
 use crate::walls::Wall;
 use crate::world::{TimeStep, World};
 
@@ -171,10 +171,7 @@ impl World {
         let grid = Grid::build(p, 2.0 * r_max + margin);
         let n = p.len();
         // At least one range, so that the old list's spans cover it even with no particles.
-        let ranges: Vec<_> = (0..n.max(1))
-            .step_by(CHUNK)
-            .map(|s| s..(s + CHUNK).min(n))
-            .collect();
+        let ranges = chunk_ranges(n);
         // One reusable buffer per chunk: allocating fresh ones on the worker threads at every
         // rebuild makes the allocator's per-thread arenas hold on to ~20% more memory.
         let mut bufs = std::mem::take(&mut self.pair_bufs);
@@ -318,12 +315,7 @@ impl World {
             return;
         }
         let (inv_m, inv_i) = (&p.inv_m, &p.inv_i);
-        let n = p.len();
-        let ranges: Vec<_> = (0..n)
-            .step_by(CHUNK)
-            .map(|s| s..(s + CHUNK).min(n))
-            .collect();
-        let mins = map_items(ranges, par, |r| {
+        let mins = map_items(chunk_ranges(p.len()), par, |r| {
             let mut dt = f64::INFINITY;
             for i in r {
                 let (kt, kr) = k.of(i);
