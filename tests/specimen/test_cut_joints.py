@@ -66,3 +66,20 @@ def test_profile_outside_the_specimen(spec):
 def test_self_intersecting_polyline(spec):
     with pytest.raises(JointError, match="intersect"):
         cut_joint(spec, [[0.0, 0.005], [0.03, 0.015], [0.03, 0.005], [0.0, 0.015]], JOINT)
+
+
+def test_maximum_closure_past_the_smallest_disc_is_refused_before_the_cut(spec):
+    # MODELS.md section 3: delta_max below the smallest particle diameter. This specimen's
+    # smallest disc is ~0.4 mm (0.8 mm across): 1 mm is refused, before the world is touched.
+    law = SmoothJointConfig(
+        sj_ks="4.5 GPa/m",
+        sj_fric=0.7,
+        sj_bb_kini="6 GPa/m",
+        sj_bb_vm="1.2 mm",
+        sj_bb_kwall="100 GPa/m",
+        sj_bb_dmax="1 mm",
+    )
+    before = spec.world.state_checksum()
+    with pytest.raises(JointError, match=r"sj_bb_dmax: 1 mm is not below .* smallest disc"):
+        cut_joint(spec, [[0.0, 0.01], [0.03, 0.01]], law)
+    assert spec.world.state_checksum() == before

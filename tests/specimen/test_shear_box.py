@@ -289,6 +289,42 @@ def test_block_radius_range_too_large_for_its_block():
         shear_box_divider([[0.0, 0.0015], [0.024, 0.0015]], packing())
 
 
+def bb_law(dmax: str) -> dict:
+    # Paper 002 Table 4's Barton-Bandis closure, with a closure limit (0.9 mm) that lets
+    # delta_max go past the discs' diameters here.
+    return dict(
+        LAW,
+        sj_kn=None,
+        sj_bb_kini="6 GPa/m",
+        sj_bb_vm="0.9 mm",
+        sj_bb_kwall="100 GPa/m",
+        sj_bb_dmax=dmax,
+    )
+
+
+def test_maximum_closure_must_stay_below_the_smallest_disc_diameter():
+    # MODELS.md section 3: a closure of a disc diameter lets discs pass through the joint. The
+    # saw-tooth's lower block has the smallest discs, 0.25 mm (0.5 mm across).
+    tooth = SAWTOOTH.model_copy(update={"law": JointConfig(law=bb_law("0.5 mm")).law})
+    with pytest.raises(
+        JointError,
+        match=r"joint\.law\.sj_bb_dmax: 0\.5 mm is not below the smallest particle diameter, "
+        r"0\.5 mm \(joint\.lower\.r_min\)",
+    ):
+        build_jointed_specimen(packing(), MAT, tooth)
+    # Both blocks on the packing's range (0.3 mm) name the packing's field; the cut method too.
+    with pytest.raises(JointError, match=r"0\.6 mm \(packing\.r_min, the lower block's\)"):
+        build_jointed_specimen(packing(), MAT, joint(law=bb_law("0.7 mm")))
+    with pytest.raises(JointError, match=r"0\.6 mm \(packing\.r_min\)"):
+        build_jointed_specimen(packing(), MAT, joint(law=bb_law("0.6 mm"), method="cut"))
+    # A region with smaller discs is the one named.
+    fine = [Region(name="fine", y_min=0.0, y_max=0.004, r_min=0.0002, r_max=0.0003)]
+    with pytest.raises(JointError, match=r"0\.4 mm \(packing\.regions 'fine' r_min\)"):
+        build_jointed_specimen(
+            packing(regions=fine), MAT, joint(law=bb_law("0.45 mm"), method="cut")
+        )
+
+
 def test_floater_seating_is_refused_with_the_divider():
     # Seating knows the container's walls, not the divider: refused, not silently replaced.
     with pytest.raises(JointlabError, match="floater_elimination"):

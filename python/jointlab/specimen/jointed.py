@@ -18,7 +18,13 @@ from jointlab.specimen.divider import BLOCKS, Divider
 from jointlab.specimen.genesis import Progress, Specimen, build_specimen
 from jointlab.specimen.interface import interface_numbers
 from jointlab.specimen.joint_config import JointConfig
-from jointlab.specimen.joints import JointError, add_joint, profile_polyline, shear_box_divider
+from jointlab.specimen.joints import (
+    JointError,
+    add_joint,
+    check_max_closure,
+    profile_polyline,
+    shear_box_divider,
+)
 
 # The joint's law in the world (rock 0 and platen 1 come first).
 JOINT_LAW = "joint"
@@ -109,6 +115,7 @@ def build_jointed_specimen(
     def add(world) -> None:
         index.append(add_joint(world, poly, joint.law, law=JOINT_LAW))
 
+    check_max_closure(joint.law, _smallest_radii(packing, joint))
     if joint.method == "shear_box":
         divider = shear_box_divider(poly, packing, lower=joint.lower, upper=joint.upper)
         # The joint goes in before the test world's first contacts and bonds: every contact
@@ -143,3 +150,18 @@ def build_jointed_specimen(
         for k, name in enumerate(BLOCKS)
     }
     return JointedSpecimen(spec, j, divider.polyline, upper, joint, porosity, joint_bonds)
+
+
+def _smallest_radii(packing: PackingConfig, joint: JointConfig) -> dict[str, float]:
+    """The r_min of every radius range the specimen's discs are drawn from, by config field."""
+    if joint.method == "shear_box":
+        out = {}
+        for name, sizes in (("lower", joint.lower), ("upper", joint.upper)):
+            if sizes is None:
+                out[f"packing.r_min, the {name} block's"] = packing.r_min
+            else:
+                out[f"joint.{name}.r_min"] = sizes.r_min
+        return out
+    out = {"packing.r_min": packing.r_min}
+    out |= {f"packing.regions {r.name!r} r_min": r.r_min for r in packing.regions}
+    return out

@@ -182,6 +182,22 @@ def _self_intersection(pts: np.ndarray) -> tuple[int, int] | None:
     return None
 
 
+def check_max_closure(law: SmoothJointConfig, smallest: dict[str, float]) -> None:
+    """Refuse a Barton-Bandis maximum allowed closure that is not below the smallest particle
+    diameter (MODELS.md section 3; paper 002 section 3.2): past it the joint closes by more than a disc across before
+    the joint-wall stiffness takes over, and discs pass through the joint. ``smallest`` maps
+    the config field of each radius range's r_min to its value (m)."""
+    if law.sj_bb_dmax is None:
+        return
+    field, r_min = min(smallest.items(), key=lambda kv: kv[1])
+    if not law.sj_bb_dmax < 2.0 * r_min:
+        raise JointError(
+            f"joint.law.sj_bb_dmax: {law.sj_bb_dmax * 1e3:.4g} mm is not below the smallest "
+            f"particle diameter, {2 * r_min * 1e3:.4g} mm ({field}): a closure that large lets "
+            "discs pass through the joint; lower sj_bb_dmax or use larger discs"
+        )
+
+
 def add_joint(world: World, polyline, joint: SmoothJointConfig, *, law: str = "joint") -> int:
     """Define the smooth-joint law `law` in `world` and add the joint along `polyline`;
     returns its index. The engine's refusals (a self-intersecting polyline) become
@@ -206,4 +222,5 @@ def cut_joint(specimen: Specimen, polyline, joint: SmoothJointConfig, *, law: st
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     if hi[0] <= 0 or lo[0] >= specimen.width or hi[1] <= 0 or lo[1] >= specimen.height:
         raise JointError("joint: the polyline lies entirely outside the specimen")
+    check_max_closure(joint, {"the specimen's smallest disc": specimen.r_min})
     return add_joint(specimen.world, pts, joint, law=law)
