@@ -68,7 +68,10 @@ def test_locked_in_stress_kept_after_release(js):
 def test_floaters_at_or_below_target(js):
     # Floaters counted as in genesis: touching or bonded contacts, walls included. Measured
     # 1 floater (3 when a floater grew towards its own block only: one along the joint, two
-    # at the top and bottom walls that lost their wall contact when the divider went).
+    # at the top and bottom walls that lost their wall contact when the divider went). The
+    # one left (session 9) is the top-left corner disc: it touches the left wall and one disc,
+    # and the top wall stopped 10 nm (3e-5 r) above it when the seating's servo let go; its
+    # next neighbour is 51 um away.
     pp, pw = st.contact_counts(js.world)
     frac = float(np.mean(pp + pw < 3))
     assert frac == js.specimen.floating_fraction
