@@ -184,9 +184,9 @@ def _self_intersection(pts: np.ndarray) -> tuple[int, int] | None:
 
 def check_max_closure(law: SmoothJointConfig, smallest: dict[str, float]) -> None:
     """Refuse a Barton-Bandis maximum allowed closure that is not below the smallest particle
-    diameter (MODELS.md section 3; paper 002 section 3.2): past it the joint closes by more than a disc across before
-    the joint-wall stiffness takes over, and discs pass through the joint. ``smallest`` maps
-    the config field of each radius range's r_min to its value (m)."""
+    diameter (MODELS.md section 3; paper 002 section 3.2): past it the joint closes by more
+    than a disc across before the joint-wall stiffness takes over, and discs pass through the
+    joint. ``smallest`` maps the config field of each radius range's r_min to its value (m)."""
     if law.sj_bb_dmax is None:
         return
     field, r_min = min(smallest.items(), key=lambda kv: kv[1])
