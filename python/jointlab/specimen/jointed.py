@@ -21,6 +21,7 @@ from jointlab.specimen.joint_config import JointConfig
 from jointlab.specimen.joints import (
     JointError,
     add_joint,
+    block_ranges,
     check_max_closure,
     profile_polyline,
     shear_box_divider,
@@ -155,13 +156,11 @@ def build_jointed_specimen(
 def _smallest_radii(packing: PackingConfig, joint: JointConfig) -> dict[str, float]:
     """The r_min of every radius range the specimen's discs are drawn from, by config field."""
     if joint.method == "shear_box":
-        out = {}
-        for name, sizes in (("lower", joint.lower), ("upper", joint.upper)):
-            if sizes is None:
-                out[f"packing.r_min, the {name} block's"] = packing.r_min
-            else:
-                out[f"joint.{name}.r_min"] = sizes.r_min
-        return out
+        ranges = block_ranges(packing, joint.lower, joint.upper)
+        return {
+            (f"joint.{name}.r_min" if given else f"packing.r_min, the {name} block's"): r_min
+            for name, (given, r_min, _) in ranges.items()
+        }
     out = {"packing.r_min": packing.r_min}
     out |= {f"packing.regions {r.name!r} r_min": r.r_min for r in packing.regions}
     return out

@@ -135,17 +135,11 @@ def shear_box_divider(
             f"joint.profile: the polyline spans y = {lo * 1e3:.4g} to {hi * 1e3:.4g} mm, "
             f"outside the specimen (0 to {height * 1e3:.4g} mm)"
         )
-    ranges = {}
-    for name, sizes in (("lower", lower), ("upper", upper)):
-        if sizes is None:
-            ranges[name] = (float(packing.r_min), float(packing.r_max))
-        else:
-            ranges[name] = (float(sizes.r_min), float(sizes.r_max))
-    div = Divider(pts, ranges["lower"], ranges["upper"])
+    ranges = block_ranges(packing, lower, upper)
+    div = Divider(pts, ranges["lower"][1:], ranges["upper"][1:])
     for name, (thick, x) in zip(("lower", "upper"), div.thinnest(height), strict=True):
-        r_max = ranges[name][1]
+        given, _, r_max = ranges[name]
         if 2 * MIN_DISCS_ACROSS * r_max > thick:
-            given = (lower if name == "lower" else upper) is not None
             field = f"joint.{name}.r_max" if given else f"packing.r_max (the {name} block's range)"
             raise JointError(
                 f"{field}: {r_max * 1e3:.4g} mm is too large for the {name} block, "
@@ -154,6 +148,18 @@ def shear_box_divider(
                 f"{thick / (2 * MIN_DISCS_ACROSS) * 1e3:.4g} mm (or move joint.level)"
             )
     return div
+
+
+def block_ranges(
+    packing: PackingConfig, lower: BlockSizes | None, upper: BlockSizes | None
+) -> dict[str, tuple[bool, float, float]]:
+    """Each shear box block's radius range, by block name: (whether the joint gives it, else
+    it is the packing's; r_min; r_max)."""
+    out = {}
+    for name, sizes in (("lower", lower), ("upper", upper)):
+        src = packing if sizes is None else sizes
+        out[name] = (sizes is not None, float(src.r_min), float(src.r_max))
+    return out
 
 
 def _self_intersection(pts: np.ndarray) -> tuple[int, int] | None:
