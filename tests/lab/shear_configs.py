@@ -1,6 +1,9 @@
-"""Small direct shear set-ups shared by the shear tests: a 30 x 20 mm box of ~560 discs."""
+"""Direct shear set-ups shared by the shear tests: a 30 x 20 mm box of ~560 discs (BASE), and
+the fast tier's 20 x 12 mm box of ~220 discs (SMALL)."""
 
 import copy
+
+import pytest
 
 from jointlab.lab.shear_config import ShearConfig
 
@@ -24,6 +27,21 @@ BASE = {
     "normal": {"stress": "1 MPa"},
     "shearing": {"displacement": "0.6 mm", "sample_every": 200, "circles": 3},
 }
+
+
+# The fast tier's box: the same discs and rock in 20 x 12 mm, 223 discs at seed 3. Its planar
+# joint has ~15 contacts across (37 in BASE), so each contact that forms or parts moves the
+# joint's forces by more: its numbers are measured apart from BASE's (the tests say which).
+SMALL = {"width": "20 mm", "height": "12 mm"}
+
+
+BOXES = {"small": SMALL, "base": {}}
+
+
+def boxes() -> list:
+    """pytest params over the box: "small" in the fast tier, "base" (BASE's own 30 x 20 mm) in
+    the validation tier; ``config(specimen=BOXES[name])`` builds it."""
+    return [pytest.param("small"), pytest.param("base", marks=pytest.mark.validation)]
 
 
 def config(**sections) -> ShearConfig:

@@ -63,6 +63,7 @@ def gypsum():
     return c, build_specimen(c.specimen, c.material, threads=c.threads)
 
 
+@pytest.mark.validation
 def test_gypsum_disc_is_not_stopped_by_the_platen_crush(gypsum):
     # Measured: the discs under the bottom platen crush at 0.221 MPa (10 cracks by the bottom of
     # the dip, all 0.87-0.97 R from the centre) and the stress falls to 0.46 of that before it

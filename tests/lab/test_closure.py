@@ -1,5 +1,6 @@
-"""Joint closure test (issue 5, item 5): the measured stress-closure curve, the closure limit,
-unloading, the run folder and the command line.
+"""Joint closure test: the measured stress-closure curve, the closure limit, unloading, the run
+folder and the command line. The aligned rows (320 discs) run in the fast tier; the example's
+random cut joint (557 discs) in the validation tier.
 
 What the measurement should give (lab/closure_theory.py): every contact across the joint
 carries A_i sigma_law(delta_i), A_i = 2 min(r1, r2). The closure gauge reads the blocks'
@@ -226,6 +227,7 @@ def _cli(argv) -> int:
     return 0
 
 
+@pytest.mark.validation
 def test_random_cut_joint_follows_its_contacts(quick_run):
     h = pd.read_csv(quick_run / "history.csv")
     summary = json.loads((quick_run / "summary.json").read_text())
@@ -278,6 +280,7 @@ def calibrated_run(tmp_path_factory):
     return folder / "run"
 
 
+@pytest.mark.validation
 def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
     h = pd.read_csv(calibrated_run / "history.csv")
     summary = json.loads((calibrated_run / "summary.json").read_text())
@@ -308,6 +311,7 @@ def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
     assert h.joint_closure_m.max() <= 0.3e-3 and h.engine_max_closure_m.max() <= 0.3e-3
 
 
+@pytest.mark.validation
 def test_run_folder_holds_the_files_and_plots(quick_run):
     for name in (
         "config.toml",

@@ -1,5 +1,6 @@
-"""Direct shear (issue 6) on a small planar joint: the smooth joint's friction, the CNL servo,
-the measurements and the run folder."""
+"""Direct shear on a small planar joint: the smooth joint's friction, the CNL servo, the
+measurements and the run folder; on the fast tier's 20 x 12 mm box and, in the validation tier,
+on the 30 x 20 mm one."""
 
 import json
 import math
@@ -7,23 +8,31 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from shear_configs import config
+from shear_configs import BOXES, boxes, config
 
 from jointlab.lab.shear import run_shear
 from jointlab.results.vtk import read_pvd, read_vtp
 
 MU, SIGMA = 0.5, 1e6
-CIRCLES = 21
+# Overlapping circles of 2.5 mm (the radius 3 circles get in the 30 mm box) spaced 1.25 mm
+# tile the joint from one radius past either end: see
+# test_measurement_circles_see_the_joint_stress.
+CIRCLES = {"small": 13, "base": 21}
+HALF_HEIGHT = {"small": 6e-3, "base": 10e-3}
+# The CNL servo's worst error while shearing: measured 1.5% in the 30 x 20 mm box; 2.5-3.1% in
+# the 20 x 12 mm one (seeds 3-5), whose ~15 contacts across change the joint's stiffness in
+# larger steps as they form and part. The small box's bound is 5%; the 2% the shear test
+# promises is checked on the larger box.
+SERVO = {"small": 0.05, "base": 0.02}
 
 
-@pytest.fixture(scope="module")
-def planar(tmp_path_factory):
-    out = tmp_path_factory.mktemp("planar")
-    # 21 overlapping circles of 2.5 mm (the radius 3 circles get here) tile the joint from one
-    # radius past either end: see test_measurement_circles_see_the_joint_stress.
-    shearing = {"snapshots_at": ["0.3 mm"], "circles": CIRCLES, "circle_radius": "2.5 mm"}
-    summary = run_shear(config(shearing=shearing), out, progress=False)
-    return out, summary, pd.read_csv(out / "history.csv")
+@pytest.fixture(scope="module", params=boxes())
+def planar(request, tmp_path_factory):
+    box = request.param
+    out = tmp_path_factory.mktemp(f"planar_{box}")
+    shearing = {"snapshots_at": ["0.3 mm"], "circles": CIRCLES[box], "circle_radius": "2.5 mm"}
+    summary = run_shear(config(specimen=BOXES[box], shearing=shearing), out, progress=False)
+    return out, summary, pd.read_csv(out / "history.csv"), box
 
 
 def sliding(h: pd.DataFrame) -> pd.DataFrame:
@@ -32,44 +41,46 @@ def sliding(h: pd.DataFrame) -> pd.DataFrame:
 
 
 def test_planar_joint_peak_and_residual_are_mu_sigma(planar):
-    _, s, _ = planar
-    # Issue 6: within 5% of mu_j sigma_n. Measured at I = 5e-5: peak +3.1%, residual +0.3%;
-    # what is left is the block's inertia (the reaction swings by ~1.5% as contacts slip).
+    _, s, _, _ = planar
+    # Within 5% of mu_j sigma_n. Measured at I = 5e-5: peak +3.1%, residual +0.3% (30 x 20 mm);
+    # peak +2.0 to +4.4%, residual -0.7 to +1.6% (20 x 12 mm, seeds 3-5); what is left is the
+    # block's inertia (the reaction swings by ~1.5% as contacts slip).
     assert s["peak_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=0.05)
     assert s["residual_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=0.05)
     assert s["patton_peak_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=1e-12)
 
 
 def test_cnl_servo_holds_the_normal_stress(planar):
-    _, s, h = planar
-    # Issue 6: within 2% of the target throughout the shearing (measured max 1.5%).
+    _, s, h, box = planar
+    # Within SERVO[box] of the target throughout the shearing.
     err = np.abs(h.normal_stress_pa - SIGMA) / SIGMA
-    assert err.max() <= 0.02
+    assert err.max() <= SERVO[box]
     assert s["normal_stress_max_error"] == pytest.approx(err.max(), rel=1e-9)
     assert s["boundary_condition"] == "CNL"
 
 
 def test_box_reaction_and_joint_contacts_agree(planar):
-    _, _, h = planar
+    _, _, h, _ = planar
     h = sliding(h)
     # Two measures of one force: the wall reaction also carries the block's inertia (zero on
-    # average), so their means agree closely (measured 0.6% apart); 2% leaves room for noise.
+    # average), so their means agree closely (measured 0.6% apart; 0.3-0.4% in the small box);
+    # 2% leaves room for noise.
     assert h.shear_stress_pa.mean() == pytest.approx(h.shear_stress_contacts_pa.mean(), rel=0.02)
     # The contacts across carry the normal stress too (same length, compression positive).
     assert h.normal_stress_contacts_pa.mean() == pytest.approx(SIGMA, rel=0.02)
 
 
 def test_only_smooth_joints_cross_the_joint(planar):
-    _, _, h = planar
+    _, _, h, _ = planar
     assert (h.joint_contacts > 10).all()
     assert (h.joint_contacts_other == 0).all()
 
 
 def test_measurement_circles_see_the_joint_stress(planar):
-    _, _, h = planar
+    _, _, h, box = planar
     h = sliding(h)
     cols = [c for c in h.columns if c.startswith("circle") and c.endswith("_shear_stress_pa")]
-    assert len(cols) == CIRCLES
+    assert len(cols) == CIRCLES[box]
     tau = float(np.mean([h[c].mean() for c in cols]))
     sig = float(np.mean([h[c.replace("shear", "normal")].mean() for c in cols]))
     # Frictionless lateral walls: every horizontal plane carries the whole normal load, so the
@@ -83,12 +94,12 @@ def test_measurement_circles_see_the_joint_stress(planar):
     # grows from 0 at the far platen to tau at the joint. Taken as linear over the half-height
     # h, the circle average (mean |z| over a disc is 4R / (3 pi)) is tau (1 - 4R / (3 pi h)).
     # The wall load is not exactly uniform: 15%.
-    r, h_half = 2.5e-3, 10e-3  # the circle radius; the half-height of the box
+    r, h_half = 2.5e-3, HALF_HEIGHT[box]  # the circle radius; the half-height of the box
     assert tau == pytest.approx(MU * SIGMA * (1 - 4 * r / (3 * math.pi * h_half)), rel=0.15)
 
 
 def test_run_folder_files(planar):
-    out, s, h = planar
+    out, s, h, _ = planar
     for name in [
         "config.toml",
         "provenance.json",
@@ -126,7 +137,7 @@ def test_run_folder_files(planar):
 
 
 def test_vtp_snapshots_hold_the_specimen(planar):
-    out, s, _ = planar
+    out, s, _, _ = planar
     series = read_pvd(out / "particles.pvd")
     names = [f for _, f in series]
     # The requested snapshot at 0.3 mm, the peak and the end.
@@ -153,12 +164,13 @@ def test_vtp_snapshots_hold_the_specimen(planar):
 
 
 def test_summary_reports_the_inertial_number(planar):
-    _, s, _ = planar
+    _, s, _, _ = planar
     v = s["shear_velocity_m_per_s"]
     assert s["inertial_number"] == pytest.approx(v * math.sqrt(2650.0 / SIGMA) / 10, rel=1e-12)
     assert s["inertial_number"] == pytest.approx(5e-5, rel=1e-12)
 
 
+@pytest.mark.validation
 def test_normalised_sections_keep_the_friction(tmp_path):
     # sj_sections = "joint_length": after consolidation the sections of the loaded contacts are
     # scaled to add up to the joint's length, and the joint consolidates again. Sections set the

@@ -6,7 +6,7 @@ import copy
 import pandas as pd
 import pytest
 import tomli_w
-from shear_configs import BASE
+from shear_configs import BASE, BOXES, boxes
 
 from jointlab.cli import main
 from jointlab.lab import shear as shear_mod
@@ -80,9 +80,11 @@ class Killed(BaseException):
     """Stands for SIGKILL: nothing after it runs, not even the except clauses of the run."""
 
 
-def test_resume_after_a_kill_gives_the_uninterrupted_history(tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize("box", boxes())
+def test_resume_after_a_kill_gives_the_uninterrupted_history(box, tmp_path, monkeypatch, capsys):
     sections = {
-        "shearing": {**BASE["shearing"], "displacement": "0.3 mm", "checkpoint_seconds": 0.5}
+        "specimen": {**BASE["specimen"], **BOXES[box]},
+        "shearing": {**BASE["shearing"], "displacement": "0.3 mm", "checkpoint_seconds": 0.5},
     }
     cfg = ShearConfig.model_validate({**copy.deepcopy(BASE), **sections})
     straight = run_shear(cfg, tmp_path / "straight", progress=False)

@@ -7,28 +7,30 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from shear_configs import config
+from shear_configs import SMALL, config
 
 from jointlab.lab.envelope import run_envelope, variants, write_envelope
 from jointlab.theory.barton import barton_peak_shear_strength
 from jointlab.theory.mohr_coulomb import fit_mohr_coulomb
 
 STRESSES = [0.5e6, 1e6, 2e6]
+ROUGH = dict(
+    joint={"profile": {"kind": "jrc", "jrc": 16.0, "seed": 2}},
+    # Weak bonds (2 MPa) so the asperities shear off within 0.6 mm at these stresses.
+    material={"pb_ten": "2 MPa", "pb_coh": "2 MPa"},
+    theory={"jrc": 16.0, "jcs": "8 MPa"},
+)
 
 
 @pytest.fixture(scope="module")
 def rough(tmp_path_factory):
     out = tmp_path_factory.mktemp("envelope")
-    cfg = config(
-        joint={"profile": {"kind": "jrc", "jrc": 16.0, "seed": 2}},
-        # Weak bonds (2 MPa) so the asperities shear off within 0.6 mm at these stresses.
-        material={"pb_ten": "2 MPa", "pb_coh": "2 MPa"},
-        theory={"jrc": 16.0, "jcs": "8 MPa"},
-    )
+    cfg = config(**ROUGH)
     summary = run_envelope(cfg, out, stresses=STRESSES, workers=2)
     return out, cfg, summary
 
 
+@pytest.mark.validation
 def test_one_folder_per_normal_stress_and_an_envelope(rough):
     out, _, summary = rough
     assert summary["succeeded"] == 3 and summary["failed"] == {}
@@ -38,6 +40,7 @@ def test_one_folder_per_normal_stress_and_an_envelope(rough):
         assert (out / "envelope" / name).exists()
 
 
+@pytest.mark.validation
 def test_fit_and_barton_are_the_theory_modules(rough):
     out, _, summary = rough
     env = pd.read_csv(out / "envelope" / "envelope.csv")
@@ -56,6 +59,7 @@ def test_fit_and_barton_are_the_theory_modules(rough):
         assert s["peak_shear_stress_pa"] == pytest.approx(row["peak_shear_stress_pa"], rel=1e-12)
 
 
+@pytest.mark.validation
 def test_higher_normal_stress_breaks_more_bonds(rough):
     out, _, _ = rough
     broken = [
@@ -66,8 +70,8 @@ def test_higher_normal_stress_breaks_more_bonds(rough):
     assert broken[0] >= 0
 
 
-def test_a_failed_run_is_recorded_and_the_others_kept(tmp_path, rough):
-    _, cfg, _ = rough
+def test_a_failed_run_is_recorded_and_the_others_kept(tmp_path):
+    cfg = config(**ROUGH)
     runs = variants(cfg, [1e6, 2e6], None)
     ok = {"peak_shear_stress_pa": 6e5, "residual_shear_stress_pa": 5e5, "jrc": None}
     results = {
@@ -82,10 +86,24 @@ def test_a_failed_run_is_recorded_and_the_others_kept(tmp_path, rough):
     assert "mohr_coulomb_cohesion_pa" not in summary  # one stress: nothing to fit
 
 
+def test_one_stress_envelope(tmp_path):
+    # The small box's planar joint at one stress, through the local cluster: one run folder,
+    # an envelope of one row that is that run's peak, and no Mohr-Coulomb fit (it needs two).
+    cfg = config(specimen=SMALL, shearing={"circles": 0})
+    summary = run_envelope(cfg, tmp_path, stresses=[1e6], workers=1)
+    assert summary["succeeded"] == 1 and summary["failed"] == {}
+    assert "mohr_coulomb_cohesion_pa" not in summary
+    env = pd.read_csv(tmp_path / "envelope" / "envelope.csv")
+    run = json.loads((tmp_path / env.run.iloc[0] / "summary.json").read_text())
+    assert env.peak_shear_stress_pa.iloc[0] == pytest.approx(run["peak_shear_stress_pa"], rel=1e-12)
+    # The joint slides at mu sigma_n: within 5%, as test_shear.py's small box (same specimen).
+    assert run["peak_shear_stress_pa"] == pytest.approx(0.5 * 1e6, rel=0.05)
+
+
 def test_an_existing_scheduler_runs_the_variants(tmp_path):
     from dask.distributed import LocalCluster
 
-    cfg = config(shearing={"displacement": "0.1 mm", "circles": 0})
+    cfg = config(specimen=SMALL, shearing={"displacement": "0.1 mm", "circles": 0})
     with LocalCluster(
         n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
     ) as cluster:

@@ -1,5 +1,6 @@
-"""Issue 5's lab-scale checks of a sheared joint made by shear box genesis: non-unified particle
-sizes (paper 002: a ratio of mean radii above 2.3) steady the number of contacts across."""
+"""Lab-scale checks of a sheared joint made by shear box genesis (validation tier): non-unified
+particle sizes (the improved shear box genesis study: a ratio of mean radii above 2.3) steady
+the number of contacts across; joint-side checking keeps a planar mortar joint from locking."""
 
 import numpy as np
 import pandas as pd
@@ -8,6 +9,8 @@ from shear_configs import MEAN_DIAMETER, MU_SIGMA, config, mortar_config
 
 from jointlab.lab.shear import run_shear
 from jointlab.results.vtk import read_pvd, read_vtp
+
+pytestmark = pytest.mark.validation
 
 
 def contact_fluctuation(h: pd.DataFrame) -> float:

@@ -9,6 +9,8 @@ from shear_configs import MEAN_DIAMETER, MU_SIGMA, mortar_config
 
 from jointlab.lab.shear import run_shear
 
+pytestmark = pytest.mark.validation  # an 11 mm shear of 560 discs
+
 
 @pytest.fixture(scope="module")
 def mobilised(tmp_path_factory):
