@@ -156,7 +156,8 @@ def test_barton_table_and_json(capsys):
     ]
     code, out, _ = run(args, capsys)
     assert code == 0
-    for tau in ("0.5719", "1.1241", "1.8838"):  # paper 000's 0.572, 1.124, 1.884 MPa
+    # The soft gypsum joint study gives 0.572, 1.124, 1.884 MPa.
+    for tau in ("0.5719", "1.1241", "1.8838"):
         assert tau in out
     code, out, _ = run([*args, "--json"], capsys)
     rows = json.loads(out)

@@ -1,4 +1,4 @@
-"""Engine support for the specimen genesis (issue 3 item 2): cycle_until, contact_counts,
+"""Engine support for the specimen genesis: cycle_until, contact_counts,
 equilibrium_ratio and the local damping / density scaling setters, seen from Python."""
 
 import numpy as np

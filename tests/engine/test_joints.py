@@ -1,4 +1,4 @@
-"""Joints through the bindings (issue 5 engine part): sides recorded, contacts across a joint
+"""Joints through the bindings: sides recorded, contacts across a joint
 become smooth joints whatever the group table says, checking can be switched off, bad
 polylines raise EngineError."""
 

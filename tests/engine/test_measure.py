@@ -1,4 +1,4 @@
-"""Measurements through the bindings (issue 6 item 3): the cross-joint contact sum and the
+"""Measurements through the bindings: the cross-joint contact sum and the
 measurement-circle stresses as dicts, with the values of a pair worked out by hand, and input
 errors as EngineError. The engine's own tests (crates/dem2d/tests/measure.rs) cover the physics
 in depth; here the numbers check that every field arrives, with its sign."""

@@ -1,4 +1,4 @@
-"""The linear parallel bond through the bindings (issue 3): install, break in tension at the
+"""The linear parallel bond through the bindings: install, break in tension at the
 tensile strength, read the crack log and bond counts, errors for bad input.
 
 Two touching discs of radius R = 0.01 m, both fully fixed, b pulled away at v = 1 mm/s with a

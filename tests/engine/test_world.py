@@ -1,5 +1,5 @@
 """The engine seen from Python: arrays in and out, physics sanity, determinism, checkpoints,
-pickling, the GIL, and clear errors for bad input (issue 2)."""
+pickling, the GIL, and clear errors for bad input."""
 
 import pickle
 import threading

@@ -86,7 +86,7 @@ def mortar_config(
     law: dict | None = None, *, checking: bool = True, stress: float = 7e6
 ) -> ShearConfig:
     """The planar mortar joint above (shear box genesis, the upper block moving) sheared by ten
-    mean diameters (issue 5) at I = 1e-4, which keeps a run near a minute; ``law`` updates
+    mean diameters at I = 1e-4, which keeps a run near a minute; ``law`` updates
     IMPROVED_SJ."""
     return config(
         threads=2,
@@ -95,7 +95,8 @@ def mortar_config(
             "height": "16 mm",
             "r_min": "0.5 mm",
             "r_max": "0.6 mm",
-            "isotropic_stress": "0.34 MPa",  # 1% of the mortar's UCS (paper 002, step 3)
+            # 1% of the mortar's UCS (the improved shear box genesis study, step 3)
+            "isotropic_stress": "0.34 MPa",
         },
         material=MORTAR,
         joint={

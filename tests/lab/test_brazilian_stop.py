@@ -55,7 +55,8 @@ def test_split_zone_out_of_range_names_the_field():
 
 @pytest.fixture(scope="module")
 def gypsum():
-    """The paper 000 gypsum disc of the example (1109 discs, ~20 s), with the default stop."""
+    """The soft gypsum joint study's gypsum disc of the example (1109 discs, ~20 s), with the
+    default stop."""
     cfg = tomllib.loads(EXAMPLE.read_text())
     cfg.pop("stop", None)
     cfg["threads"] = 2

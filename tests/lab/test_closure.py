@@ -57,7 +57,7 @@ R = 0.5e-3
 # The measured closure is compared where it is above 10% of the peak stress's: below that a
 # closure of a few microns is compared, where the platens' start-up wobble alone is a few %.
 COMPARE_FROM = 0.1
-# 3% (issue 5) for the random joint, which is 1-1.5% more compliant than rigid blocks: the
+# 3% for the random joint, which is 1-1.5% more compliant than rigid blocks: the
 # rock around its few loaded contacts compresses locally, more than the blocks' mean strain.
 TOL = 0.03
 # The aligned rows close exactly as the law says; all that is left is the lag of a 20 mm/s
@@ -240,7 +240,7 @@ def test_random_cut_joint_follows_its_contacts(quick_run):
     # of the pairs loaded at the seated start add up to 1.1-1.4 times the joint (measured 1.234,
     # factor
     # 0.810); the factor makes them exactly 1, so the initial stiffness is the set k_ini
-    # (measured 5.99 GPa/m, -0.14%; 3% is the issue's tolerance).
+    # (measured 5.99 GPa/m, -0.14%; within the 3% asked of the joint).
     assert 1 / 1.4 < summary["joint_section_scale"] < 1 / 1.1
     assert summary["joint_area_fraction"] == pytest.approx(1.0, rel=1e-9)
     assert summary["initial_normal_stiffness_pa_per_m"] == pytest.approx(6e9, rel=TOL)
@@ -248,8 +248,8 @@ def test_random_cut_joint_follows_its_contacts(quick_run):
     # (37 contacts across at the start, 52 at 5 MPa): each starts at zero closure and adds its
     # section, so the curve is stiffer than the law. Measured: the closure is 6.8% (at the
     # peak) to 11.3% below the set law's, which the rigid-block sum over this joint's pairs
-    # predicts to 1.0%. Asserted as measured, 3-15% below (the issue's 3% is not met, and is
-    # not loosened: the band says the normalised joint is no longer 14-24% off).
+    # predicts to 1.0%. Asserted as measured, 3-15% below (the 3% asked of the set law is not met,
+    # and is not loosened: the band says the normalised joint is no longer 14-24% off).
     assert summary["joint_contacts_peak"] > summary["joint_contacts_start"]
     m = s >= COMPARE_FROM * s.max()
     ratio = d[m] / (law_closure(LAW, s[m]) - law_closure(LAW, summary["seated_normal_stress_pa"]))
@@ -295,7 +295,7 @@ def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
     assert 0.7 * 6e9 < summary["micro_sj_bb_kini_pa_per_m"] < 6e9
     assert 0.397e-3 < summary["micro_sj_bb_vm_m"] < 1.3 * 0.397e-3
     assert abs(summary["calibration_max_deviation_fraction"]) < 0.02
-    # The issue's check, met this way: the measured closure is within 3% of the set law's over
+    # The 3% check, met this way: the measured closure is within 3% of the set law's over
     # the loaded range (measured +1.70% at most: the fit's 1.29% plus the 0.87% by which the
     # rock's local compression makes the joint more compliant than rigid blocks).
     m = s >= COMPARE_FROM * s.max()

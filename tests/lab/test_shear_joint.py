@@ -16,7 +16,8 @@ pytestmark = pytest.mark.validation
 def contact_fluctuation(h: pd.DataFrame) -> float:
     """Coefficient of variation of the number of contacts across the joint about its linear
     trend, after 0.5 mm of slip (past the peak; the trend, ~3 contacts per mm, is the joint
-    closing as its contacts turn over, docs/shear.md, not the fluctuation paper 002 means)."""
+    closing as its contacts turn over, docs/shear.md, not the fluctuation the improved shear box
+    genesis study means)."""
     x = h[h.shear_displacement_m > 0.5e-3]
     u, c = x.shear_displacement_m.to_numpy(), x.joint_contacts.to_numpy(float)
     residual = c - np.polyval(np.polyfit(u, c, 1), u)

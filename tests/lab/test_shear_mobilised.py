@@ -1,7 +1,7 @@
 """The smooth joint's mobilised start (``sj_shear_start = "mobilised"``, docs/shear.md "Known
-limits"): paper 002's planar mortar joint of test_shear_joint.py at 7 MPa, whose contacts part
-before they are mobilised without it (tau 0.45-0.74 mu sigma_n), slides at mu sigma_n with it,
-still without interlocking."""
+limits"): the improved shear box genesis study's planar mortar joint of test_shear_joint.py at
+7 MPa, whose contacts part before they are mobilised without it (tau 0.45-0.74 mu sigma_n),
+slides at mu sigma_n with it, still without interlocking."""
 
 import pandas as pd
 import pytest

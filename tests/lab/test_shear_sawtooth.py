@@ -29,7 +29,7 @@ def sawtooth(box: str, **normal):
         # Strong bonds: the asperities must stay intact at 0.2 MPa (Patton's first line).
         material={"pb_ten": "20 MPa", "pb_coh": "20 MPa"},
         normal={"stress": SIGMA0, **normal},
-        # 0.01 m/s, paper 003's shear velocity: I = 1.2e-4 at 0.2 MPa.
+        # 0.01 m/s, the CNS roughness study's shear velocity: I = 1.2e-4 at 0.2 MPa.
         shearing={"displacement": "1.0 mm", "velocity": "0.01 m/s", "circles": 0},
     )
 

@@ -197,6 +197,7 @@ def test_scaling_y_scales_z2(p, s):
     q = p.scaled(sy=s)
     assert z2(q) == pytest.approx(s * z2(p), rel=1e-9, abs=1e-12)
     assert rms_height(q) == pytest.approx(s * rms_height(p), rel=1e-9, abs=1e-15)
-    # PHV: sigma scales by s, so the JRC moves by ln(s) / 0.0687 (paper 000 eq. 2).
+    # PHV: sigma scales by s, so the JRC moves by ln(s) / 0.0687 (the soft gypsum joint study's
+    # eq. 2).
     assume(phv_sigma_estimate(p) > 1e-9)
     assert jrc_phv(q) == pytest.approx(jrc_phv(p) + math.log(s) / 0.0687, abs=1e-6)

@@ -1,4 +1,5 @@
-"""Generators: PHV statistics (paper 000 eq. 2), saw-tooth geometry, sinusoid."""
+"""Generators: PHV statistics (the soft gypsum joint study's eq. 2), saw-tooth geometry,
+sinusoid."""
 
 import math
 
@@ -20,8 +21,9 @@ from jointlab.profiles import (
 SEEDS = range(200)
 
 
-def test_phv_sigma_is_paper_000_eq_2_in_metres():
-    # eq. 2 by hand: JRC 16.8 -> 0.0277 * exp(1.15416) mm = 0.087808 mm.
+def test_phv_sigma_is_the_gypsum_study_eq_2_in_metres():
+    # The soft gypsum joint study's eq. 2 by hand: JRC 16.8 -> 0.0277 * exp(1.15416) mm
+    # = 0.087808 mm.
     assert phv_sigma(16.8) == pytest.approx(0.0277 * math.exp(0.0687 * 16.8) * 1e-3, rel=1e-15)
     assert phv_sigma(0.0) == pytest.approx(2.77e-5)
 
@@ -46,7 +48,7 @@ def test_phv_level_puts_the_end_at_zero_and_keeps_the_jrc():
 
 @pytest.mark.parametrize("jrc", [5.0, 10.0, 16.8, 20.0])
 def test_phv_estimator_recovers_input_jrc_on_average(jrc):
-    # Issue 4: mean within 0.5 over many seeds. Theory: the sample std of 400 normal steps has
+    # The estimate's mean within 0.5 over many seeds. Theory: the sample std of 400 normal steps has
     # relative spread 1/sqrt(2*399) = 3.5 %, i.e. 0.51 JRC units per profile, so the mean of 200
     # has standard error 0.036: a 0.5 miss would be a real bias, not bad luck.
     est = np.array([jrc_phv(phv_profile(jrc, 0.1, seed=s)) for s in SEEDS])

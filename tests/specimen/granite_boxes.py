@@ -23,7 +23,7 @@ def granite_box(side: float, threads: int, **packing):
 
 
 def assert_packing_checks(spec, sigma0: float = 1e5):
-    """Issue 3's packing checks: porosity within 0.005 of the 0.16 target, floating fraction
+    """The packing checks: porosity within 0.005 of the 0.16 target, floating fraction
     (counted as the genesis counts it) at most 0.1%, mean isotropic stress within 5%."""
     assert abs(spec.porosity - 0.16) <= 0.005
     pp, pw = st.contact_counts(spec.world)

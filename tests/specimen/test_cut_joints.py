@@ -1,4 +1,4 @@
-"""Cutting a joint into a bonded specimen (issue 5, the "cut" method) and the errors for joints
+"""Cutting a joint into a bonded specimen (the "cut" method) and the errors for joints
 that do not fit."""
 
 import numpy as np
@@ -69,7 +69,7 @@ def test_self_intersecting_polyline(spec):
 
 
 def test_maximum_closure_past_the_smallest_disc_is_refused_before_the_cut(spec):
-    # MODELS.md section 3: delta_max below the smallest particle diameter. This specimen's
+    # docs/models/smooth_joint.md: delta_max below the smallest particle diameter. This specimen's
     # smallest disc is ~0.4 mm (0.8 mm across): 1 mm is refused, before the world is touched.
     law = SmoothJointConfig(
         sj_ks="4.5 GPa/m",

@@ -1,6 +1,6 @@
-"""Shear box genesis (issue 5 item 4; paper 002): the two blocks generated apart against the
-profile, each with its radius range, bonded, then let go onto each other through smooth
-joints. Compared with the cut method on the same packing.
+"""Shear box genesis (the improved shear box genesis study): the two blocks generated apart
+against the profile, each with its radius range, bonded, then let go onto each other through
+smooth joints. Compared with the cut method on the same packing.
 
 Specimens: 24 x 18 mm, 650-700 discs, E = 1 GPa like tests/lab/specimens.py, 0.1 MPa locked
 in. Porosity targets with the lab tests' wide tolerance (0.02): these tests are about the
@@ -21,12 +21,13 @@ from jointlab.specimen.jointed import build_jointed_specimen
 from jointlab.specimen.joints import JointError, shear_box_divider
 
 MAT = MaterialConfig(emod=1e9, pb_emod=1e9, pb_ten=4e6, pb_coh=4e6, pb_fa=30)
-LAW = dict(sj_kn="11.6 GPa/m", sj_ks="4.5 GPa/m", sj_fric=0.7)  # paper 002 Table 1
+LAW = dict(sj_kn="11.6 GPa/m", sj_ks="4.5 GPa/m", sj_fric=0.7)  # shear box genesis study, Table 1
 JOINT_LAW = 2  # rock 0, platen 1, joint 2
 W, H = 0.024, 0.018
 SIGMA0 = 1e5
-# Non-unified sizes, paper 002 Table 2's lower range and an upper one whose mean radius is
-# 2.5 times the lower's ((0.6 + 0.775) / (0.25 + 0.3) = 2.5; the paper asks for > 2.3).
+# Non-unified sizes, the improved shear box genesis study's Table 2 lower range and an upper one
+# whose mean radius is 2.5 times the lower's ((0.6 + 0.775) / (0.25 + 0.3) = 2.5; the study asks
+# for > 2.3).
 LOWER, UPPER = (0.00025, 0.0003), (0.0006, 0.000775)
 
 
@@ -303,8 +304,8 @@ def bb_law(dmax: str) -> dict:
 
 
 def test_maximum_closure_must_stay_below_the_smallest_disc_diameter():
-    # MODELS.md section 3: a closure of a disc diameter lets discs pass through the joint. The
-    # saw-tooth's lower block has the smallest discs, 0.25 mm (0.5 mm across).
+    # docs/models/smooth_joint.md: a closure of a disc diameter lets discs pass through the
+    # joint. The saw-tooth's lower block has the smallest discs, 0.25 mm (0.5 mm across).
     tooth = SAWTOOTH.model_copy(update={"law": JointConfig(law=bb_law("0.5 mm")).law})
     with pytest.raises(
         JointError,

@@ -1,4 +1,4 @@
-"""Shear box genesis packs like one packing (issue 3): floaters, porosity and the locked-in
+"""Shear box genesis packs like one packing: floaters, porosity and the locked-in
 stress of the finished specimen, after the divider has gone and the upper block has been
 seated on the lower one under the locked-in stress.
 
@@ -54,8 +54,8 @@ def test_porosity_within_the_packing_tolerance(js):
 
 def test_locked_in_stress_kept_after_release(js):
     # Before the seating the vertical stress relaxed into the gap between the blocks:
-    # sigma_xx 54 kPa, sigma_yy 0.1 kPa. Seated: 92 / 99 kPa, mean 95.6 kPa; issue 3 asks the
-    # mean within 5% of the target.
+    # sigma_xx 54 kPa, sigma_yy 0.1 kPa. Seated: 92 / 99 kPa, mean 95.6 kPa; the packing checks ask
+    # for the mean within 5% of the target.
     s = js.specimen.stress_tensor_pa
     assert abs(np.trace(s) / 2 - SIGMA0) <= 0.05 * SIGMA0
     assert s[1, 1] > 0.9 * SIGMA0
@@ -69,7 +69,7 @@ def test_floaters_at_or_below_target(js):
     # Floaters counted as in genesis: touching or bonded contacts, walls included. Measured
     # 1 floater (3 when a floater grew towards its own block only: one along the joint, two
     # at the top and bottom walls that lost their wall contact when the divider went). The
-    # one left (session 9) is the top-left corner disc: it touches the left wall and one disc,
+    # one left is the top-left corner disc: it touches the left wall and one disc,
     # and the top wall stopped 10 nm (3e-5 r) above it when the seating's servo let go; its
     # next neighbour is 51 um away.
     pp, pw = st.contact_counts(js.world)

@@ -1,4 +1,4 @@
-"""Specimen genesis (issue 3 item 2): porosity, floaters, locked-in stress, determinism,
+"""Specimen genesis: porosity, floaters, locked-in stress, determinism,
 regions, disc shape and config errors, on specimens of a few hundred to ~1000 discs.
 
 Material: E = 1 GPa (linear and bond), so the locked-in 0.1 MPa overlaps discs by ~1e-4 r and
@@ -55,7 +55,7 @@ def test_isotropic_stress_from_the_walls(spec):
     # average stress equals the wall reactions per length. sigma_xx from the side walls'
     # horizontal forces over the height, sigma_yy from the bottom/top over the width. The
     # residual unbalanced force (ratio 1e-3) allows about 1% between the two measures; the
-    # issue asks 5% of the target, which both must meet.
+    # packing checks ask 5% of the target, which both must meet.
     f = spec.world.wall_forces
     wl = spec.walls
     sxx = (abs(f[wl["left"], 0]) + abs(f[wl["right"], 0])) / 2 / 0.04

@@ -1,5 +1,5 @@
-"""The default genesis on stiff rock at a small locked-in stress in a small box (jointlab issue
-3's packing checks). The default (``floater_elimination = "auto"``) first seats floaters from
+"""The default genesis on stiff rock at a small locked-in stress in a small box (the packing
+checks). The default (``floater_elimination = "auto"``) first seats floaters from
 the first round with learned stress steps; a box this small stays near its jamming porosity
 that way and misses the porosity target, so the genesis starts again growing floaters and
 seating the ones growth leaves (``"grow_then_seat"``, docs/specimen.md steps 7-8).
@@ -41,7 +41,7 @@ def test_seating_first_misses_the_porosity_and_growth_leaves_floaters_here(spec)
 
 
 def test_default_meets_the_packing_checks(spec):
-    # Issue 3: porosity within 0.005 of the target, floating fraction at most 0.1%, mean
+    # The packing checks: porosity within 0.005 of the target, floating fraction at most 0.1%, mean
     # isotropic stress within 5% of 0.1 MPa. Seating moves a few floaters into their holes and
     # grows none by more than 20%, so the porosity stays where growth left it (measured 0.16376
     # before, 0.16375 after: a box ~40 discs across jams looser than 0.16, docs/specimen.md);

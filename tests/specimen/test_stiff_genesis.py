@@ -1,10 +1,10 @@
-"""The default genesis for a stiff rock at a small locked-in stress (jointlab issue 3, "a
-50k-particle specimen builds in minutes"): floaters seated in their holes from the first round
+"""The default genesis for a stiff rock at a small locked-in stress (so that a
+50k-particle specimen builds in minutes): floaters seated in their holes from the first round
 (``floater_elimination = "seat"``) with learned stress steps (``stress_steering = "learned"``),
 which the default ``"auto"`` picks below sigma0 / E = 1e-5 (docs/specimen.md).
 
 The seating geometry is checked against a hand-derived case; the genesis on 3000 discs of the
-granite defaults (E = 62 GPa, 0.1 MPa locked in: sigma0 / E = 1.6e-6) against issue 3's packing
+granite defaults (E = 62 GPa, 0.1 MPa locked in: sigma0 / E = 1.6e-6) against the packing
 checks. That specimen takes ~13 s on one core.
 """
 
@@ -67,7 +67,7 @@ def spec():
 
 
 def test_stiff_specimen_meets_the_packing_checks(spec):
-    # Issue 3: porosity within 0.005 of the target, floating fraction at most 0.1%, mean
+    # The packing checks: porosity within 0.005 of the target, floating fraction at most 0.1%, mean
     # isotropic stress within 5% of 0.1 MPa. (Seated floaters fill their holes only: a box of
     # ~1000-1500 discs stays near its jamming porosity, 0.167-0.168, docs/specimen.md.)
     assert spec.particles > 2900

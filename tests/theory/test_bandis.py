@@ -49,8 +49,8 @@ def test_domain_errors():
         closure_from_stress(1e6, k_ni=0.0, v_m=VM)
 
 
-# The smooth joint's capped law with paper 002 Table 4: k_ini 6 GPa/m, V_m 0.397 mm, k_wall
-# 100 GPa/m, d_max 0.3 mm.
+# The smooth joint's capped law with the improved shear box genesis study's Table 4: k_ini
+# 6 GPa/m, V_m 0.397 mm, k_wall 100 GPa/m, d_max 0.3 mm.
 T4 = dict(k_ni=6e9, v_m=0.397e-3, k_wall=100e9, d_max=0.3e-3)
 
 

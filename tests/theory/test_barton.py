@@ -18,10 +18,10 @@ MPA = 1e6
 
 
 @pytest.mark.parametrize(("sigma", "tau"), [(0.4, 0.572), (1.0, 1.124), (2.0, 1.884)])
-def test_paper_000_numbers(sigma, tau):
-    # Paper 000: JRC 16.8, JCS 4.42 MPa, phi_b 37.5 deg give 0.572, 1.124, 1.884 MPa. The paper
-    # rounds to 3 decimals, so 0.5 % (the tolerance) is ample and still catches a wrong
-    # log base or degrees/radians mix-up (either changes tau by > 10 %).
+def test_soft_gypsum_study_numbers(sigma, tau):
+    # The soft gypsum joint study: JRC 16.8, JCS 4.42 MPa, phi_b 37.5 deg give 0.572, 1.124,
+    # 1.884 MPa. The study rounds to 3 decimals, so 0.5 % is ample and still catches a wrong log
+    # base or degrees/radians mix-up (either changes tau by > 10 %).
     got = barton_peak_shear_strength(sigma * MPA, jrc=16.8, jcs=4.42 * MPA, phi_b_deg=37.5)
     assert got == pytest.approx(tau * MPA, rel=5e-3)
 

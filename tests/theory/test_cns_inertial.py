@@ -1,4 +1,4 @@
-"""CNS normal-stress law (paper 003 eq. 16) and the inertial number."""
+"""CNS normal-stress law (the CNS roughness study's eq. 16) and the inertial number."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Jennings' criterion (paper 004 eqs. 1-4)."""
+"""Jennings' criterion (the non-persistent joint study's eqs. 1-4)."""
 
 import math
 
