@@ -81,6 +81,7 @@ def above_profile(js):
     return x[:, 1] > np.interp(x[:, 0], p[:, 0], p[:, 1])
 
 
+@pytest.mark.validation
 def test_recorded_sides_match_the_blocks(js):
     # The engine's side record, the disc's position relative to the profile and the block it
     # was generated in are one and the same for every disc.
@@ -93,6 +94,7 @@ def test_recorded_sides_match_the_blocks(js):
     assert js.length == W
 
 
+@pytest.mark.validation
 def test_shapes_of_the_profiles(built):
     saw, planar = built["sawtooth"].polyline, built["planar"].polyline
     # 4 teeth of 20 deg over 24 mm: 6 mm base, 3 mm * tan(20 deg) = 1.092 mm high, the mean
@@ -111,6 +113,7 @@ def laws_across(world, upper):
     return c["law"][across], c["law"][~across]
 
 
+@pytest.mark.validation
 def test_only_smooth_joints_across(js):
     # Right after genesis the blocks rest on each other at a few points only (the gap test
     # below); every one of those contacts is a smooth joint, and no other contact is.
@@ -136,6 +139,7 @@ def test_only_smooth_joints_across(js):
     assert np.array_equal(w.joint_sides & 1, js.upper)
 
 
+@pytest.mark.validation
 def test_no_bond_crosses_the_joint(built):
     # Pull the upper block straight up off the lower one (walls gone, every upper disc at
     # 0.5 m/s, the lower ones at rest). A bond across would break (a crack) or drag its
@@ -168,6 +172,7 @@ def test_no_bond_crosses_the_joint(built):
     assert np.abs(w.positions[~js.upper] - x0[~js.upper]).max() < 0.1 * LOWER[0]
 
 
+@pytest.mark.validation
 def test_block_radius_ranges_are_their_own(built):
     js = built["sawtooth"]
     r = js.world.radii
@@ -193,6 +198,7 @@ def test_block_radius_ranges_are_their_own(built):
         assert n == round(area * (1 - js.specimen.packing.porosity) / mean_area)
 
 
+@pytest.mark.validation
 def test_porosity_of_the_specimen_and_its_blocks(js):
     s = js.specimen
     r = js.world.radii
@@ -209,6 +215,7 @@ def test_porosity_of_the_specimen_and_its_blocks(js):
     assert summary["porosity_upper"] == js.block_porosity["upper"]
 
 
+@pytest.mark.validation
 def test_no_disc_reaches_past_the_profile(js, built):
     # The blocks were pressed against the profile as a wall: a disc reaches past it only by
     # (a) its overlap with that wall in genesis, ~sigma0 / E r = 1e-4 r, and (b) what the
@@ -229,6 +236,7 @@ def test_no_disc_reaches_past_the_profile(js, built):
     assert cut.summary()["straddling_particles"] >= 10
 
 
+@pytest.mark.validation
 def test_the_blocks_meet_at_a_few_points_with_a_gap_between(built):
     # Two packings made against a plane meet only where a disc of one happens to face a disc
     # of the other; elsewhere their surfaces, arcs of their discs, leave a gap of the order
@@ -244,6 +252,7 @@ def test_the_blocks_meet_at_a_few_points_with_a_gap_between(built):
     assert sb["joint_gap_min_m"] > -1e-5 and cut["joint_gap_min_m"] > -1e-5
 
 
+@pytest.mark.validation
 def test_same_seed_same_specimen_whatever_the_threads(built):
     again = build_jointed_specimen(packing(), MAT, PLANAR, threads=2)
     first = built["planar"]

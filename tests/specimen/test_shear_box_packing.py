@@ -45,6 +45,7 @@ def js():
     return build_jointed_specimen(PACKING, MAT, JOINT)
 
 
+@pytest.mark.validation
 def test_porosity_within_the_packing_tolerance(js):
     # Measured 0.1673 (0.1757 before the divider's contacts stopped counting for floaters:
     # the discs along it now grow into its wall-loosened layer; 0.1693 while they grew
@@ -52,6 +53,7 @@ def test_porosity_within_the_packing_tolerance(js):
     assert abs(js.specimen.porosity - 0.17) <= 0.005
 
 
+@pytest.mark.validation
 def test_locked_in_stress_kept_after_release(js):
     # Before the seating the vertical stress relaxed into the gap between the blocks:
     # sigma_xx 54 kPa, sigma_yy 0.1 kPa. Seated: 92 / 99 kPa, mean 95.6 kPa; the packing checks ask
@@ -65,6 +67,7 @@ def test_locked_in_stress_kept_after_release(js):
     strict=True,
     reason="not met yet: 1 of 698 discs (0.14%) floats after release (0.1% asked); was 9.0%",
 )
+@pytest.mark.validation
 def test_floaters_at_or_below_target(js):
     # Floaters counted as in genesis: touching or bonded contacts, walls included. Measured
     # 1 floater (3 when a floater grew towards its own block only: one along the joint, two

@@ -31,6 +31,7 @@ def spec():
     return build_specimen(packing(), MAT)
 
 
+@pytest.mark.validation
 def test_porosity_on_target(spec):
     r = spec.world.radii
     porosity = 1 - np.sum(np.pi * r * r) / (0.04 * 0.04)
@@ -39,6 +40,7 @@ def test_porosity_on_target(spec):
     assert spec.particles == len(spec.world) > 800
 
 
+@pytest.mark.validation
 def test_no_floaters(spec):
     n = len(spec.world)
     c = spec.world.contacts()
@@ -50,6 +52,7 @@ def test_no_floaters(spec):
     assert frac <= 0.001
 
 
+@pytest.mark.validation
 def test_isotropic_stress_from_the_walls(spec):
     # Independent of the Love average the genesis steers by: in equilibrium the container's
     # average stress equals the wall reactions per length. sigma_xx from the side walls'
@@ -68,6 +71,7 @@ def test_isotropic_stress_from_the_walls(spec):
     assert abs(sxx - syy) <= 0.15 * mean_walls
 
 
+@pytest.mark.validation
 def test_bonded_and_ready(spec):
     w = spec.world
     intact, installed = w.bond_counts()
@@ -96,6 +100,7 @@ def test_same_seed_same_specimen_any_threads():
     assert a.particles != c.particles or not np.array_equal(a.world.positions, c.world.positions)
 
 
+@pytest.mark.validation
 def test_regions_get_their_own_sizes():
     # Paper 000's layers: coarse discs above and below a fine middle band (radius ratio 2).
     fine = (0.00025, 0.0004)
@@ -122,6 +127,7 @@ def test_regions_get_their_own_sizes():
     assert abs(s.porosity - 0.16) <= 0.005
 
 
+@pytest.mark.validation
 def test_disc_specimen():
     cfg = PackingConfig(
         shape="disc", diameter=0.045, r_min=0.0005, r_max=0.00083, isotropic_stress=SIGMA0

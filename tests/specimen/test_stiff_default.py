@@ -14,6 +14,8 @@ import numpy as np
 import pytest
 from granite_boxes import assert_packing_checks, granite_box
 
+pytestmark = pytest.mark.validation  # a 1505-disc granite genesis, twice
+
 SIGMA0 = 1e5
 
 

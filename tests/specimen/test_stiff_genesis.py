@@ -66,6 +66,7 @@ def spec():
     return stiff(1)
 
 
+@pytest.mark.validation
 def test_stiff_specimen_meets_the_packing_checks(spec):
     # The packing checks: porosity within 0.005 of the target, floating fraction at most 0.1%, mean
     # isotropic stress within 5% of 0.1 MPa. (Seated floaters fill their holes only: a box of
@@ -78,6 +79,7 @@ def test_stiff_specimen_meets_the_packing_checks(spec):
     assert r.min() >= 0.25e-3 * 0.98 and r.max() <= 0.415e-3 * 1.2 * 1.2
 
 
+@pytest.mark.validation
 def test_stiff_specimen_same_on_two_threads_and_named_explicitly(spec):
     # The default took the seat-first path and kept it (no attempt given up: the steps are
     # the explicit method's, and the same on two threads).
