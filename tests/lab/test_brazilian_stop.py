@@ -13,7 +13,7 @@ from jointlab.lab.analysis import PostPeakStop
 from jointlab.lab.brazilian import BrazilianConfig, SplitStop, squeeze, summarize
 from jointlab.specimen import build_specimen
 
-EXAMPLE = Path(__file__).parents[2] / "examples" / "paper000_gypsum_brazilian.toml"
+EXAMPLE = Path(__file__).parents[2] / "examples" / "gypsum_brazilian.toml"
 
 
 class Cracks:
