@@ -1,4 +1,4 @@
-//! Issue 2 check: bad input is an error naming the value, never a panic.
+//! Input validation: bad input is an error naming the value, never a panic.
 mod common;
 use common::{lin, params};
 use dem2d::{Error, Params, TimeStep, World};

@@ -1,4 +1,4 @@
-//! Issue 2 checks: bitwise determinism across thread counts, repeated runs and
+//! Determinism checks: bitwise determinism across thread counts, repeated runs and
 //! checkpoint-restore-continue.
 mod common;
 use common::{packing_world, params};

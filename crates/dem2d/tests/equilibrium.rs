@@ -1,4 +1,4 @@
-//! Genesis support (issue 3 item 2): cycling to an equilibrium ratio inside the engine, contact
+//! Genesis support: cycling to an equilibrium ratio inside the engine, contact
 //! counts per disc, and the damping / density-scaling setters.
 mod common;
 use common::{packing_world, params};

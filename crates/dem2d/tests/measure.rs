@@ -1,5 +1,6 @@
-//! Issue 6 item 3 engine checks: the cross-joint contact sum and measurement-circle stresses
-//! (MODELS.md section 8), against forces and stresses worked out by hand.
+//! Measurement checks in the engine: the cross-joint contact sum and measurement-circle
+//! stresses (docs/engine.md, "Measurements"; Potyondy & Cundall 2004), against forces and
+//! stresses worked out by hand.
 mod common;
 use std::f64::consts::PI;
 

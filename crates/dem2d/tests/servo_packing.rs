@@ -1,4 +1,4 @@
-//! Issue 2 check: a dense packing under a servo-controlled wall holds the target stress.
+//! Servo check: a dense packing under a servo-controlled wall holds the target stress.
 mod common;
 use common::{add_box, lattice, lin, params};
 use dem2d::{NormalMode, World};

@@ -1,4 +1,4 @@
-//! Issue 2 checks: a disc settling on a wall under gravity, and energy conservation.
+//! Gravity and energy checks: a disc settling on a wall under gravity, and energy conservation.
 mod common;
 use common::{lin, packing_world, params};
 use dem2d::{TimeStep, World};

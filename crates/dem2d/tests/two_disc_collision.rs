@@ -1,4 +1,4 @@
-//! Issue 2 checks: head-on and oblique impacts against the analytic solutions.
+//! Collision checks: head-on and oblique impacts against the analytic solutions.
 mod common;
 use common::{lin, params};
 use dem2d::{TimeStep, World};

@@ -1,7 +1,8 @@
-//! Issue 3 checks for the linear parallel bond: two bonded discs under prescribed motion break
-//! in tension and in shear at the strengths worked out by hand, the bond moment resists relative
-//! rotation, a broken (or never bonded) contact is exactly the linear law, bonds survive
-//! separation until they break, cracks are logged and checkpointed, bad parameters are errors.
+//! Checks of the linear parallel bond (docs/models/parallel_bond.md): two bonded discs under
+//! prescribed motion break in tension and in shear at the strengths worked out by hand, the bond
+//! moment resists relative rotation, a broken (or never bonded) contact is exactly the linear law,
+//! bonds survive separation until they break, cracks are logged and checkpointed, bad parameters
+//! are errors.
 //!
 //! Set-up shared by the tests: discs of radius R = 0.01 m, both with every degree of freedom
 //! fixed, so their velocities are exactly the prescribed ones, a fixed step dt = 1e-6 s and no
@@ -298,8 +299,8 @@ fn unbonded_is_exactly_linear() {
 
 // Bonds go on the contacts within the gap tolerance, once. Discs 0-1 touch, 1-2 have a 0.1 mm
 // gap (a candidate: the margin is 0.2 R = 2 mm), 3 is far away. After installation the time step
-// includes the bond stiffness (MODELS.md section 7): for disc 0, k_t = kn + ks + (kn_b + ks_b) A
-// = 2e6 + 1.5e9 N/m and k_r = (ks + ks_b A) R^2 + kn_b I.
+// includes the bond stiffness (docs/models/parallel_bond.md, "Time step"): for disc 0,
+// k_t = kn + ks + (kn_b + ks_b) A = 2e6 + 1.5e9 N/m and k_r = (ks + ks_b A) R^2 + kn_b I.
 #[test]
 fn install_bonds_by_gap_and_timestep() {
     let mut w = World::new(params(|q| q.local_damping = 0.0)).unwrap();

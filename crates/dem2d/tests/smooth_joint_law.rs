@@ -1,5 +1,6 @@
-//! Issue 5 engine checks: the smooth-joint law (friction, dilation, bonded breaks, Barton-Bandis
-//! closure), joint-side checking in the assignment rule, joint validation and checkpoints.
+//! Engine checks of the smooth-joint law (docs/models/smooth_joint.md): friction, dilation,
+//! bonded breaks, Barton-Bandis closure, joint-side checking in the assignment rule, joint
+//! validation and checkpoints.
 //!
 //! Pair set-up (`pair`): discs of radius R = 0.01 m, a at the origin below a horizontal joint
 //! y = R, b at (0, 2R) above it, both with every degree of freedom fixed (velocities exactly
@@ -227,13 +228,14 @@ fn bonded_joint_breaks_in_shear_at_cohesion_plus_friction() {
     );
 }
 
-// Barton-Bandis closure with paper 002 Table 4: k_ini = 6 GPa/m, delta_lim = 0.397 mm,
+// Barton-Bandis closure with the planar mortar joint of the improved shear box genesis study
+// (its Table 4; docs/references.md): k_ini = 6 GPa/m, delta_lim = 0.397 mm,
 // k_wall = 100 GPa/m, delta_max = 0.3 mm. b (radius 1 mm here, A = 2 mm) closes at 10 mm/s,
 // 1e-8 m a step, to 0.35 mm. Below delta_max sigma_n = Fn / A must be the hyperbola
 // k_ini delta / (1 - delta / delta_lim); above it the slope must be k_wall, continuing from
 // sigma(delta_max) = 6e9 * 3e-4 / (1 - 0.3/0.397) = 7.3670 MPa. The law evaluates the closed
-// form on the accumulated closure, so the 3% the issue allows is met with 1e-9 to spare; the
-// hyperbola would reach 6e9 * 3.5e-4 / (1 - 0.35/0.397) = 17.7 MPa at 0.35 mm where the wall
+// form on the accumulated closure, so the 3% the requirement allows is met with 1e-9 to spare;
+// the hyperbola would reach 6e9 * 3.5e-4 / (1 - 0.35/0.397) = 17.7 MPa at 0.35 mm where the wall
 // stiffness gives 12.37 MPa: the switch is what keeps the closure bounded.
 #[test]
 fn barton_bandis_closure_follows_the_hyperbola_then_the_wall_stiffness() {
@@ -518,15 +520,15 @@ fn slide(theta: f64, psi: f64) -> (joint_block::Block, Vec<joint_block::Sample>)
     (b, out)
 }
 
-// Sliding at mu: the shear and normal force the joint transmits (summed over the contacts
-// across it, as paper 002 measures them) keep |shear| / normal = mu_j = 0.5 within 2% once the
-// block slides. Each slipping contact holds Fs = mu Fn exactly; what departs from mu are the
-// contacts renewed as the discs slide past each other, which start at zero force and stick
-// briefly (about 1% on the inclined joint, 0 on the horizontal one where the lattice renews
-// whole columns at once). The first two windows hold the onset (the wall closing its 0.05 mm
+// Sliding at mu: the shear and normal force the joint transmits (summed over the contacts across
+// it, as the improved shear box genesis study measures them) keep |shear| / normal = mu_j = 0.5
+// within 2% once the block slides. Each slipping contact holds Fs = mu Fn exactly; what departs
+// from mu are the contacts renewed as the discs slide past each other, which start at zero force
+// and stick briefly (about 1% on the inclined joint, 0 on the horizontal one where the lattice
+// renews whole columns at once). The first two windows hold the onset (the wall closing its 0.05 mm
 // gap, then the elastic shear), so checks start at the third. The normal force stays at the applied
-// 1000 N within 2%. The wall's push is not used: local damping (0.7 per world axis) adds a drag
-// to the vibrating bonded block, so the push exceeds the joint's shear by 5-55%.
+// 1000 N within 2%. The wall's push is not used: local damping (0.7 per world axis) adds a drag to
+// the vibrating bonded block, so the push exceeds the joint's shear by 5-55%.
 #[test]
 fn bonded_block_slides_at_mu_on_horizontal_and_inclined_joints() {
     for theta in [0.0, 30.0] {
