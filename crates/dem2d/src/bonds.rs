@@ -1,5 +1,6 @@
-//! Bond installation (MODELS.md section 2): bonds are installed once, on the contacts that exist
-//! when the specimen is ready, and never again on contacts that form later.
+//! Bond installation (Potyondy & Cundall 2004; docs/models/parallel_bond.md): bonds are installed
+//! once, on the contacts that exist when the specimen is ready, and never again on contacts that
+//! form later.
 
 use crate::contact::{ContactState, Law, Pair};
 use crate::error::{finite, Error, Result};

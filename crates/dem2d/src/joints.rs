@@ -1,5 +1,5 @@
-//! Joints and joint-side checking (paper 002 section 3.1, after Mehranpour & Kulatilake 2017;
-//! MODELS.md section 3).
+//! Joints and joint-side checking (the improved shear box genesis study, section 3.1, after
+//! Mehranpour & Kulatilake 2017; docs/models/smooth_joint.md, docs/references.md).
 //!
 //! A joint is a polyline across the specimen with a smooth-joint law. When it is added, every
 //! particle records its side of it (one bit per joint in a u32 per particle, so up to

@@ -1,4 +1,4 @@
-//! Measurements for the lab procedures (MODELS.md section 8; issue 6 item 3): the force carried
+//! Measurements for the lab procedures (docs/engine.md, "Measurements"): the force carried
 //! across a joint by the contacts between its two sides, and the average stress, porosity and
 //! coordination number in measurement circles (Potyondy & Cundall 2004, the PFC measurement
 //! logic). Both are read-only queries on the contact forces of the last step: they change
@@ -145,8 +145,8 @@ impl World {
     }
 
     /// Average stress in measurement circles of radius `radius` (m) centred at `centres`, one
-    /// result per circle (Potyondy & Cundall 2004, eq. for the measurement circle; MODELS.md
-    /// section 8):
+    /// result per circle (Potyondy & Cundall 2004, eq. for the measurement circle; docs/engine.md,
+    /// "Measurements"):
     ///
     ///   sigma_ij = -(1 - n) / (sum_p V_p) sum_p sum_c (x_c,i - x_p,i) F_c,j
     ///

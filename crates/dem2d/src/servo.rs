@@ -1,4 +1,4 @@
-//! Stress servo on a set of walls (MODELS.md section 4; PFC's servo mechanism).
+//! Stress servo on a set of walls (PFC's servo mechanism; docs/engine.md, "Walls and servos").
 //!
 //! v = G (sigma_target - sigma_measured), clipped to +-v_max, applied along the servo direction
 //! (the direction that compresses the specimen). G = alpha A / (k_sum dt) with A the loaded area
@@ -6,9 +6,10 @@
 //! and alpha ~ 0.5 for stability. With this gain the stress error shrinks by the factor
 //! (1 - alpha) per step when the specimen responds like its contact springs.
 //!
-//! Normal boundary conditions: CNL keeps sigma_target = sigma_n0; CNS (paper 003 eq 16,
-//! Indraratna) sets sigma_target = sigma_n0 + k_cns delta_n with delta_n the dilation-positive
-//! displacement of the walls (against the servo direction) since the reference was set.
+//! Normal boundary conditions: CNL keeps sigma_target = sigma_n0; CNS (the CNS roughness study's
+//! eq. 16, after Indraratna et al. 2015) sets sigma_target = sigma_n0 + k_cns delta_n with delta_n
+//! the dilation-positive displacement of the walls (against the servo direction) since the
+//! reference was set.
 
 use serde::{Deserialize, Serialize};
 

@@ -282,7 +282,7 @@ impl World {
         Ok(())
     }
 
-    /// The time step for the current candidate contacts (MODELS.md section 7): dt = safety *
+    /// The time step for the current candidate contacts (docs/models/linear.md): dt = safety *
     /// min over particles of min(sqrt(m / k_t), sqrt(I / k_r)). Under density scaling the
     /// inertial masses are set so that this is 1. Both go over the particles in chunks, on
     /// the threads when they may: each particle's sums are its own, and a minimum is the same

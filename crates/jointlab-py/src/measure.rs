@@ -1,4 +1,4 @@
-//! Measurements seen from Python (issue 6 item 3): the cross-joint contact sum and the
+//! Measurements seen from Python: the cross-joint contact sum and the
 //! measurement-circle stresses as dicts. `World`'s methods forward here so that world.rs stays
 //! a list of thin forwards; the physics and sign conventions live in dem2d's measure.rs.
 

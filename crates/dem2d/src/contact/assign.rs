@@ -1,5 +1,6 @@
 //! The contact-law assignment rule (like PFC's contact model assignment table): a new contact
-//! gets its law from the two bodies' groups. Later issues extend it with joint sides and bonds.
+//! gets its law from the two bodies' groups. Joint sides take precedence over this table (the
+//! rebuild in step.rs, joints.rs; docs/engine.md), and bonds are installed apart from it (bonds.rs).
 
 use serde::{Deserialize, Serialize};
 

@@ -24,7 +24,7 @@ pub struct Half {
 /// opposite: every law here obeys Newton's third law, and IEEE negation is exact) and the
 /// moments on a and on b. 32 bytes rather than two 24-byte halves: the force pass writes this
 /// and the per-particle gather reads it every step, and at 200k particles those bytes, not the
-/// arithmetic, set the pace (benchmarks/README.md, session 5).
+/// arithmetic, set the pace (benchmarks/HISTORY.md, "The 32-byte contact output").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactOut {
     /// Force on body b (on a: `-f`).

@@ -291,9 +291,9 @@ fn pair_kernel<L: ContactLaw>(
         return;
     }
     let d = d2.sqrt();
-    // Two divisions, not one and two products: the specimen genesis outcome (floaters,
-    // porosity) depends on the last bits of the trajectory, and with the product form a
-    // 1k-disc test specimen ended with 1.4% floaters instead of <= 0.1% (see the issue 3 note).
+    // Two divisions, not one and two products: the specimen genesis outcome (floaters, porosity)
+    // depends on the last bits of the trajectory, and with the product form a 1k-disc test specimen
+    // ended with 1.4% floaters instead of <= 0.1% (measured when this was written).
     let n = if d > 1e-12 * sum {
         [dx / d, dy / d]
     } else {

@@ -1,4 +1,4 @@
-//! Central-difference integration with local damping (MODELS.md section 7), fused with the
+//! Central-difference integration with local damping (docs/models/linear.md), fused with the
 //! per-particle gather of contact forces so that each particle is visited once per step.
 //!
 //! v(t+dt/2) = v(t-dt/2) + (F + F_d)/m dt,  x(t+dt) = x(t) + v(t+dt/2) dt, and the same for the

@@ -1,4 +1,4 @@
-//! The linear contact model (Cundall & Strack 1979; PFC "linear"). MODELS.md section 1.
+//! The linear contact model (Cundall & Strack 1979; PFC "linear"). docs/models/linear.md.
 //!
 //! Normal: Fn = kn u_n (absolute form), no tension. Shear: incremental, Fs* = Fs - ks du_s,
 //! Coulomb limit |Fs| <= mu Fn (slip). Optional dashpots in normal and shear with critical damping

@@ -1,5 +1,6 @@
-//! The linear parallel bond (Potyondy & Cundall 2004; PFC "linearpbond"). MODELS.md section 2;
-//! docs/models/parallel_bond.md has the derivations and what was checked against PFC.
+//! The linear parallel bond (Potyondy & Cundall 2004; PFC "linearpbond").
+//! docs/models/parallel_bond.md has the equations, the derivations and what was checked against
+//! PFC.
 //!
 //! A linear contact (exactly [`LinearLaw`]: no tension, Coulomb slip) acts in parallel with a
 //! bond: a strip of cement of radius R = pb_rmul min(r1, r2) centred on the contact point. In 2D

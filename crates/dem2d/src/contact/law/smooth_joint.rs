@@ -1,7 +1,8 @@
 //! The smooth-joint model (Mas Ivars et al. 2011; PFC "smoothjoint", large-strain mode), with the
-//! Barton-Bandis closure and maximum allowed closure of paper 002 (shared/papers/002, section 3.2
-//! and 3.4, Tables 4-5). MODELS.md section 3; docs/models/smooth_joint.md has the derivations and
-//! what was checked against the PFC manual.
+//! Barton-Bandis closure (Bandis, Lumsden & Barton 1983) and maximum allowed closure of the
+//! improved shear box genesis study (sections 3.2 and 3.4, Tables 4-5; docs/references.md).
+//! docs/models/smooth_joint.md has the equations, the derivations and what was checked against
+//! the PFC manual.
 //!
 //! Frame: the joint's, not the pair's. n_j is the unit normal of the joint segment nearest the
 //! contact point when the contact forms, fixed for the contact's life. The state stores it
@@ -18,9 +19,9 @@
 //!   linear:         sigma_n = kn delta                       (kn = sj_kn, Pa/m)
 //!   Barton-Bandis:  sigma_n = k_ini delta / (1 - delta / delta_lim)        for delta <= delta_max
 //!                   sigma_n = sigma_n(delta_max) + k_wall (delta - delta_max)  beyond
-//! with tangent kn(delta) = k_ini / (1 - delta / delta_lim)^2 below delta_max (paper 002, eq. of
-//! section 3.4) and the joint-wall stiffness k_wall beyond (section 3.2). In tension (bonded,
-//! delta < 0) the Barton-Bandis joint uses k_ini.
+//! with tangent kn(delta) = k_ini / (1 - delta / delta_lim)^2 below delta_max (the improved shear
+//! box genesis study, eq. of section 3.4) and the joint-wall stiffness k_wall beyond (section 3.2).
+//! In tension (bonded, delta < 0) the Barton-Bandis joint uses k_ini.
 //! Shear: Fs* = Fs - ks A dU_s (ks = sj_ks, Pa/m), stored as a scalar along t_j.
 //! Unbonded: if Fn <= 0 the joint is open, Fn = Fs = 0. Otherwise Fs_mu = mu Fn; if |Fs*| <= Fs_mu
 //! then Fs = Fs*; else slip: ds = (|Fs*| - Fs_mu) / (ks A), Fs = Fs_mu sign(Fs*) (with Fn before
