@@ -1,4 +1,4 @@
-"""End-to-end `jointlab demo` benchmark (issue 6): wall time and the share spent outside the
+"""End-to-end `jointlab demo` benchmark: wall time and the share spent outside the
 engine.
 
 Runs the demo config (python/jointlab/data/demo_shear.toml) through ``run_shear`` under cProfile

@@ -1,4 +1,4 @@
-"""Engine throughput benchmark (issue 2).
+"""Engine throughput benchmark.
 
 Builds a dense polydisperse packing (radii uniform in 0.25-0.415 mm, density 2650 kg/m^3,
 kn = 1e8 N/m, ks = kn / 2, friction 0.5, local damping 0.7) in a box whose top wall compresses

@@ -1,6 +1,7 @@
-"""Measure the smooth joint's mobilised start (docs/shear.md, "Known limits"): paper 002's planar
-mortar joint (the set-up of tests/lab/test_shear_joint.py) sheared by ten diameters, or the 20 deg
-saw-tooth of tests/lab/test_shear_sawtooth.py, with ``sj_shear_start`` unloaded or mobilised.
+"""Measure the smooth joint's mobilised start (docs/shear.md, "Known limits"): the improved shear
+box genesis study's planar mortar joint (the set-up of tests/lab/test_shear_joint.py) sheared by ten
+diameters, or the 20 deg saw-tooth of tests/lab/test_shear_sawtooth.py, with ``sj_shear_start``
+unloaded or mobilised.
 
     PYTHONPATH=python python benchmarks/shear_mobilised.py planar --stress 7e6 --start mobilised
     PYTHONPATH=python python benchmarks/shear_mobilised.py sawtooth --start mobilised

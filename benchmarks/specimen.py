@@ -1,10 +1,10 @@
-"""Specimen generation benchmark (issue 3 item 2).
+"""Specimen generation benchmark.
 
 Builds a bonded square specimen of about N discs (radii uniform in 0.25-0.415 mm, ratio 1.66 as
 in Potyondy & Cundall 2004, porosity 0.16, locked-in isotropic stress 0.1 MPa, the P&C granite
 micro-parameters of MaterialConfig's defaults; ``--emod`` and ``--stress`` for other rock, e.g.
-``--emod "1 GPa" --stress "0.05 MPa"`` for paper 000's gypsum) and prints one JSON line per
-size: particles, seconds, porosity, floating_fraction, isotropic_stress_pa, bonds,
+``--emod "1 GPa" --stress "0.05 MPa"`` for the soft gypsum joint study's gypsum) and prints one JSON
+line per size: particles, seconds, porosity, floating_fraction, isotropic_stress_pa, bonds,
 genesis_steps, threads, cpu_seconds.
 
     python benchmarks/specimen.py --particles 10000 50000 --threads 2

@@ -109,7 +109,7 @@ def demo(
     overwrite: Annotated[bool, typer.Option(help="replace an existing run folder")] = True,
     quiet: Annotated[bool, typer.Option(help="no progress line")] = False,
 ) -> None:
-    """The built-in demo: paper 000's gypsum joint (JRC 16.8) sheared under CNL at 1 MPa.
+    """The built-in demo: the soft gypsum joint study's joint (JRC 16.8) sheared under CNL at 1 MPa.
 
     JCS 4.42 MPa, phi_b 37.5 deg, a 40 x 28 mm box of ~4000 discs: a few minutes on 2 cores.
     """

@@ -1,4 +1,4 @@
-"""Biaxial test (issue 3): servo-controlled confinement sigma_3 on the side walls, axial loading
+"""Biaxial test: servo-controlled confinement sigma_3 on the side walls, axial loading
 by the platens at a constant strain rate; the peak axial stress at each confinement, and a
 Mohr-Coulomb fit over several confinements. Compression positive.
 

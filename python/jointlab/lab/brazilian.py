@@ -1,4 +1,4 @@
-"""Brazilian (indirect tensile) test (issue 3): a bonded disc squeezed between two flat
+"""Brazilian (indirect tensile) test: a bonded disc squeezed between two flat
 frictionless platens; the tensile strength is sigma_t = 2 F / (pi D t) at the peak force
 (ISRM 1978 suggested method; t = 1 m for 2D discs)."""
 

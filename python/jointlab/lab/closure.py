@@ -1,4 +1,4 @@
-"""Joint closure test (issue 5, item 5; paper 002 section 3.5, Fig. 8).
+"""Joint closure test (the improved shear box genesis study, section 3.5, Fig. 8).
 
 A jointed specimen between two frictionless platens (the genesis box's side walls removed) is
 seated, then loaded normally to a target stress and unloaded, for one or more cycles. The

@@ -1,6 +1,6 @@
-"""What a closure test of a discrete smooth joint should measure (issue 5, item 5).
+"""What a closure test of a discrete smooth joint should measure.
 
-Each contact across the joint carries Fn = A sigma_j(delta) (MODELS.md section 3): A = 2 s
+Each contact across the joint carries Fn = A sigma_j(delta) (docs/models/smooth_joint.md): A = 2 s
 lambda min(r1, r2) (t = 1 m, s the joint's section factor, 1 for PFC's sections), sigma_j the
 set closure law, delta the closure since that pair touched.
 If the two blocks approach each other by D without deforming, pair i, touching at approach D_i,
@@ -14,8 +14,9 @@ L the joint's projected length. Two things make this differ from the set law sig
 - the area fraction phi = sum A_i / L of the pairs in contact at the start is not 1 (a cut
   random packing has 1.2-1.4 with lambda = 1: a disc row touches across more than once per
   diameter), which scales the initial stiffness to phi k_ini and leaves V_m as it is;
-- pairs at a gap D_i > 0 come into contact as the joint closes (closures of a few tenths of a
-  disc radius are what paper 002's parameters give), which stiffens the curve further.
+- pairs at a gap D_i > 0 come into contact as the joint closes (closures of a few tenths of a disc
+  radius are what the improved shear box genesis study's parameters give), which stiffens the curve
+  further.
 
 Only where the sections tile the joint (phi = 1, e.g. two aligned rows of equal discs) and no
 pair closes a gap does the curve equal the set law. :class:`RigidBlockClosure` evaluates the

@@ -46,7 +46,8 @@ class StopConfig(Strict):
 
 
 def quasi_static_check(rate: float, specimen: Specimen, pressure: float) -> float:
-    """The inertial number of the test (MODELS.md section 7), with a warning above 1e-3."""
+    """The inertial number of the test (docs/theory.md, "Inertial number"), with a warning above
+    1e-3."""
     d = specimen.r_min + specimen.r_max  # mean diameter of the size range
     rho = specimen.packing.density
     # The confining pressure of the grains: the test's stress, or at least the locked-in one.

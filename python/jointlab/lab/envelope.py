@@ -1,4 +1,4 @@
-"""Several direct shear runs in parallel and their strength envelope (issue 6, item 5).
+"""Several direct shear runs in parallel and their strength envelope.
 
 Each normal stress (or k_cns) is one run folder under ``out``; they run through Dask
 distributed, on a local cluster by default or on an existing one (``scheduler``). A run that

@@ -1,9 +1,9 @@
 """Closure of a joint measured from the particles on its two sides, not from the walls.
 
-A wall-to-wall displacement holds the rock's compression as well as the joint's; paper 002
-mounted its transducers on the blocks as close to the joint as possible and measured the DEM
-joint "by the overlap between particles lying on both sides". :class:`JointGauge` does the
-discrete analogue: in a band of discs on each side of the profile it fits the vertical
+A wall-to-wall displacement holds the rock's compression as well as the joint's; the improved shear
+box genesis study mounted its transducers on the blocks as close to the joint as possible and
+measured the DEM joint "by the overlap between particles lying on both sides". :class:`JointGauge`
+does the discrete analogue: in a band of discs on each side of the profile it fits the vertical
 displacement against height above the profile, u_y = a + e h (least squares), and evaluates the
 line at the mean height of that side's surface discs (those whose centres lie within their
 radius of the profile). The closure is u_lower - u_upper there (closing positive).

@@ -1,4 +1,4 @@
-"""The direct shear test (issue 6): CNL or CNS shear of a jointed specimen in a shear box.
+"""The direct shear test: CNL or CNS shear of a jointed specimen in a shear box.
 
 Stages: build the jointed specimen (specimen/jointed.py), put it in the box (lab/shear_box.py),
 consolidate (the top servo brings the normal stress to sigma_n0 and the specimen to

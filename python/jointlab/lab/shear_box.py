@@ -15,9 +15,10 @@ Layout (the specimen spans [0, W] x [0, H], the joint crosses it from x = 0 to x
   the moving upper half the top wall's servo keeps the horizontal velocity (the servo only sets
   the component along its own direction).
 - The top wall carries the normal servo: CNL, or CNS with sigma_n = sigma_n0 + k_cns delta_n
-  (MODELS.md section 4; paper 003 eq 16). With ``upper_rotation`` the top wall is two halves,
-  each servo-controlled on its own, so the upper block may tilt (paper 002 saw joint rotation
-  from asperity degradation); one rigid top wall keeps it level.
+  (docs/engine.md, "Walls and servos"; eq. 16 of the CNS roughness study). With ``upper_rotation``
+  the top wall is two halves, each servo-controlled on its own, so the upper block may tilt (the
+  improved shear box genesis study saw joint rotation from asperity degradation); one rigid top wall
+  keeps it level.
 
 All walls are frictionless ("platen" law: the specimen's platen parameters), as the papers'
 shear boxes are: the box only pushes, the joint alone resists.

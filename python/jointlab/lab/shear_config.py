@@ -1,4 +1,4 @@
-"""Config of a direct shear test (issue 6): specimen, joint, box, normal condition, shearing.
+"""Config of a direct shear test: specimen, joint, box, normal condition, shearing.
 
 Every physical field takes SI floats or unit strings ("1 MPa", "0.5 mm", "1 GPa/m"); unknown
 keys are errors. The TOML file maps one to one onto :class:`ShearConfig`; examples/ holds
@@ -22,13 +22,14 @@ _STRICT = ConfigDict(extra="forbid")
 # width of a granular shear band (GDR MiDi 2004): gamma_dot = v / (10 d) in I = gamma_dot d
 # sqrt(rho / P), so I = v sqrt(rho / P) / 10 whatever the particle size.
 SHEAR_BAND_DIAMETERS = 10.0
-# Above this the run is refused unless forced (issue 6); above 1e-3 it is warned about.
+# Above this the run is refused unless forced; above 1e-3 it is warned about.
 REFUSED_INERTIAL_NUMBER = 1e-2
 
 
 class BoxConfig(BaseModel):
-    """Which half moves (paper 000 moved the lower part, paper 002 the upper one) and whether
-    the upper block may tilt (the top platen as two independently servo-controlled halves)."""
+    """Which half moves (the soft gypsum joint study moved the lower part, the improved shear box
+    genesis study the upper one) and whether the upper block may tilt (the top platen as two
+    independently servo-controlled halves)."""
 
     model_config = _STRICT
 
@@ -41,13 +42,14 @@ class BoxConfig(BaseModel):
 
 class NormalConfig(BaseModel):
     """The normal boundary condition: CNL at ``stress``, or CNS (``k_cns`` given) with
-    sigma_n = stress + k_cns delta_n (paper 003 eq 16)."""
+    sigma_n = stress + k_cns delta_n (eq. 16 of the CNS roughness study)."""
 
     model_config = _STRICT
 
     stress: Stress = Field(gt=0, description="sigma_n0, compression positive")
     k_cns: StiffnessPerArea | None = Field(default=None, ge=0)
-    # Servo gain alpha (MODELS.md section 4); 0.5 halves the error per step on a stiff block.
+    # Servo gain alpha (docs/engine.md, "Walls and servos"); 0.5 halves the error per step on a
+    # stiff block.
     servo_gain: float = Field(default=0.5, gt=0, lt=1)
     # Consolidation ends when the normal stress is within this fraction of its target and the
     # specimen is in equilibrium (mean unbalanced force / mean contact force below
@@ -76,7 +78,8 @@ class ShearingConfig(BaseModel):
     sample_every: int = Field(default=200, ge=1, description="steps between samples")
     # Snapshots (VTK) at these shear displacements, plus the peak and the end.
     snapshots_at: list[Length] = Field(default_factory=list)
-    # Measurement circles centred on the joint, evenly along it (paper 000 used six).
+    # Measurement circles centred on the joint, evenly along it (the soft gypsum joint study used
+    # six).
     circles: int = Field(default=6, ge=0, le=64)
     circle_radius: Length | None = Field(default=None, gt=0)
     checkpoint_seconds: float = Field(default=300.0, gt=0)

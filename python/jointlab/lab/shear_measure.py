@@ -1,5 +1,5 @@
 """What a direct shear test samples besides the walls: the contacts across the joint and the
-measurement circles along it (MODELS.md section 8). The sums run in the engine."""
+measurement circles along it (docs/engine.md, "Measurements"). The sums run in the engine."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ from jointlab.specimen.jointed import JointedSpecimen
 
 
 def circle_centres(js: JointedSpecimen, count: int, radius: float) -> np.ndarray:
-    """``count`` centres on the joint, evenly spaced in x between one radius from either end
-    (paper 000 placed six along its profile), each at the profile's elevation there."""
+    """``count`` centres on the joint, evenly spaced in x between one radius from either end (the
+    soft gypsum joint study placed six along its profile), each at the profile's elevation there."""
     if count == 0:
         return np.zeros((0, 2))
     x0, x1 = js.polyline[0, 0] + radius, js.polyline[-1, 0] - radius

@@ -1,4 +1,4 @@
-"""Direct tension test (issue 3): the particles of a band at each end of a rectangular
+"""Direct tension test: the particles of a band at each end of a rectangular
 specimen are gripped (their motion prescribed) and pulled apart at a constant strain rate;
 the tensile stress is the grips' reaction over the specimen width. Tension positive here."""
 

@@ -1,4 +1,4 @@
-"""Uniaxial compressive strength (UCS) test (issue 3; Potyondy & Cundall 2004, section 3).
+"""Uniaxial compressive strength (UCS) test (Potyondy & Cundall 2004, section 3).
 
 A rectangular bonded specimen between two frictionless platens that close at a constant strain
 rate; the side walls of the genesis box are removed. Reported: axial stress-strain, lateral

@@ -10,8 +10,8 @@ Z2 depends on dx, so a JRC correlation is only valid at the interval it was fitt
   JRC = 32.2 + 32.47 log10 Z2. Public codes misprint the slope as 32.37 or 34.27.
 - Yu & Vayssade (1991): JRC = 60.32 Z2 - 4.51 (0.25 mm), 61.79 Z2 - 3.47 (0.5 mm),
   64.22 Z2 - 2.31 (1.0 mm).
-- PHV inverse (Le et al. 2018; paper 000 eq. 2): JRC = ln(sigma_PHV / 0.0277) / 0.0687, with
-  sigma_PHV the standard deviation (mm) of height differences at 0.25 mm.
+- PHV inverse (Le et al. 2018; eq. 2 of the soft gypsum joint study): JRC = ln(sigma_PHV / 0.0277) /
+  0.0687, with sigma_PHV the standard deviation (mm) of height differences at 0.25 mm.
 
 Resampling is linear interpolation (:meth:`Profile.resample`). Interpolating a profile that was
 digitised more coarsely than an estimator's interval adds no roughness, so such estimates are
@@ -108,7 +108,8 @@ def phv_sigma_estimate(profile: Profile) -> float:
 
 
 def jrc_phv(profile: Profile) -> float:
-    """Inverse of paper 000 eq. 2: JRC = ln(sigma_PHV / 0.0277 mm) / 0.0687; nan if flat."""
+    """Inverse of the PHV relation (soft gypsum joint study, eq. 2): JRC = ln(sigma_PHV / 0.0277 mm)
+    / 0.0687; nan if flat."""
     s_mm = phv_sigma_estimate(profile) * 1e3
     return math.log(s_mm / PHV_A_MM) / PHV_B if s_mm > 0 else math.nan
 

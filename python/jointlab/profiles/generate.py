@@ -1,16 +1,18 @@
 """Profile generators: PHV random profiles from a JRC, regular and irregular saw-tooth, sinusoid.
 
-PHV (profile height variation; Le et al. 2018, paper 000 eq. 2): the height differences between
-neighbouring points 0.25 mm apart are i.i.d. normal with mean 0 and standard deviation
+PHV (profile height variation; Le et al. 2018, eq. 2 of the soft gypsum joint study): the height
+differences between neighbouring points 0.25 mm apart are i.i.d. normal with mean 0 and standard
+deviation
 
     sigma_PHV = 0.0277 exp(0.0687 JRC)   [mm, at 0.25 mm spacing]
 
-so a profile is their running sum. Paper 000 built its 100 mm profile from 400 points (399
-differences, so 99.75 mm); here ``length`` is the exact length and the point count follows
-(100 mm at 0.25 mm gives 401 points).
+so a profile is their running sum. The soft gypsum joint study built its 100 mm profile from 400
+points (399 differences, so 99.75 mm); here ``length`` is the exact length and the point count
+follows (100 mm at 0.25 mm gives 401 points).
 
-Saw-tooth asperities (papers 002, 003): symmetric triangular teeth of base b and angle i,
-height h = (b / 2) tan i, so every facet has slope +-tan i and Z2 = tan i exactly.
+Saw-tooth asperities (the improved shear box genesis and CNS roughness studies): symmetric
+triangular teeth of base b and angle i, height h = (b / 2) tan i, so every facet has slope +-tan i
+and Z2 = tan i exactly.
 """
 
 from __future__ import annotations
@@ -25,13 +27,14 @@ from jointlab.profiles.profile import Profile, ProfileError
 PHV_SPACING_M = 0.25e-3
 """Sampling interval the PHV relation was fitted at (Le et al. 2018)."""
 PHV_A_MM = 0.0277
-"""sigma_PHV at JRC 0, millimetres (paper 000 eq. 2)."""
+"""sigma_PHV at JRC 0, millimetres (eq. 2 of the soft gypsum joint study)."""
 PHV_B = 0.0687
-"""Exponent of the PHV relation per JRC unit (paper 000 eq. 2)."""
+"""Exponent of the PHV relation per JRC unit (eq. 2 of the soft gypsum joint study)."""
 
 
 def phv_sigma(jrc: float) -> float:
-    """sigma_PHV in metres at 0.25 mm spacing for a JRC (paper 000 eq. 2, given there in mm)."""
+    """sigma_PHV in metres at 0.25 mm spacing for a JRC (soft gypsum joint study eq. 2, in mm
+    there)."""
     jrc = _finite(jrc, "jrc")
     return PHV_A_MM * math.exp(PHV_B * jrc) * 1e-3
 
@@ -45,7 +48,8 @@ def phv_profile(
     spacing: float = PHV_SPACING_M,
     level: bool = False,
 ) -> Profile:
-    """Random profile with a given JRC by the PHV method (Le et al. 2018; paper 000 eq. 2).
+    """Random profile with a given JRC by the PHV method (Le et al. 2018; soft gypsum joint study
+    eq. 2).
 
     ``length`` in metres; starts at (0, 0). ``seed`` (or an explicit ``rng``) makes it
     reproducible. ``level=True`` subtracts the straight line from the start to the end point so
@@ -103,9 +107,9 @@ def irregular_sawtooth_profile(
 ) -> Profile:
     """Saw-tooth whose teeth have the given angles in order, all of base ``base`` (m).
 
-    Paper 002 placed 10, 20 and 30 deg asperities in order; ``repeat`` repeats the sequence.
-    Each tooth is symmetric (rise then fall at the same angle), so heights differ between teeth
-    and every tooth starts and ends at y = 0.
+    The improved shear box genesis study placed 10, 20 and 30 deg asperities in order; ``repeat``
+    repeats the sequence. Each tooth is symmetric (rise then fall at the same angle), so heights
+    differ between teeth and every tooth starts and ends at y = 0.
     """
     angles = [float(a) for a in angles_deg] * int(repeat)
     if not angles:

@@ -1,4 +1,4 @@
-"""Specimen builders: bonded-particle rock packings for the lab tests (issue 3).
+"""Specimen builders: bonded-particle rock packings for the lab tests.
 
 ``build_specimen(PackingConfig(...), MaterialConfig(...))`` returns a :class:`Specimen` whose
 ``world`` is bonded, with its walls in place. See docs/specimen.md.

@@ -19,7 +19,8 @@ _STRICT = ConfigDict(extra="forbid", frozen=True)
 
 class Region(BaseModel):
     """A horizontal band y_min <= y < y_max whose discs take their own radius range (the
-    three layers of paper 000, the two blocks of paper 002's non-unified generation)."""
+    three layers of the soft gypsum joint study, the two blocks of the improved shear box
+    genesis study's non-unified generation)."""
 
     model_config = _STRICT
 
@@ -171,7 +172,7 @@ class MaterialConfig(BaseModel):
     pb_rmul: float = Field(default=1.0, gt=0)
     # Platens: deformability method with L = r, so the default (the rock's emod) makes a disc
     # against a platen as stiff as against its mirror image; frictionless, as in UCS tests
-    # (paper 000: "zero friction ... between the particle assembly and walls").
+    # (the soft gypsum joint study: "zero friction ... between the particle assembly and walls").
     platen_emod: Stress | None = Field(default=None, gt=0)
     platen_fric: float = Field(default=0.0, ge=0)
 

@@ -2,9 +2,9 @@
 porosity after Chareyre et al. 2002). The procedure, its parameters and its sources are in
 docs/specimen.md; the engine does every time step, Python only steers between settles.
 
-The same steps make shear box genesis (paper 002): with a :class:`Divider` the two blocks on
-either side of it are placed with their own radius ranges and pressed against it as a
-temporary wall, which the test world no longer has.
+The same steps make shear box genesis (the improved shear box genesis study): with a
+:class:`Divider` the two blocks on either side of it are placed with their own radius ranges and
+pressed against it as a temporary wall, which the test world no longer has.
 """
 
 from __future__ import annotations
@@ -290,9 +290,10 @@ def build_specimen(
     are in (the cut method cuts its joint there); after either the divider's removal or
     ``after_bonds`` the world settles again.
 
-    ``block_materials`` (with a divider): the lower and the upper block's own materials
-    (paper 002 Table 2). The lower block's rock is the law ``"rock"``, the upper block's
-    ``"rock_upper"`` (assigned to the pairs inside it); the platens stay ``material``'s.
+    ``block_materials`` (with a divider): the lower and the upper block's own materials (the
+    improved shear box genesis study's Table 2). The lower block's rock is the law ``"rock"``, the
+    upper block's ``"rock_upper"`` (assigned to the pairs inside it); the platens stay
+    ``material``'s.
 
     Opt-in shear box genesis changes (``[joint] floaters_across_divider`` and
     ``seat_after_release``, docs/specimen.md; off, the specimen is the one made before them):
@@ -511,11 +512,11 @@ def _build(
         if divider is None:
             f = _Steer(fw, area, cfg, report)
         else:
-            # The blocks stay apart until they are bonded (paper 002 section 4, steps 1-4): an
-            # unbonded block let go of its wall relaxes by ~sigma0 / E, which unjams a packing
-            # at sigma0 / E ~ 1e-4, and its boundary discs then wander into the hollows of the
-            # other block's surface. The temporary wall comes after its own law, so the laws
-            # and walls that stay are numbered as without it.
+            # The blocks stay apart until they are bonded (the improved shear box genesis study,
+            # section 4, steps 1-4): an unbonded block let go of its wall relaxes by ~sigma0 / E,
+            # which unjams a packing at sigma0 / E ~ 1e-4, and its boundary discs then wander into
+            # the hollows of the other block's surface. The temporary wall comes after its own law,
+            # so the laws and walls that stay are numbered as without it.
             fw.define_law("divider", "linear", **wall_law)
             temporary_ids = [fw.add_wall(p0, p1, "divider") for p0, p1 in temporary]
             # The upper block's own rock, if any, after every law the lab tests number.

@@ -1,4 +1,4 @@
-"""Config models of a joint: its profile, its smooth-joint law, how it is made (issue 5).
+"""Config models of a joint: its profile, its smooth-joint law, how it is made.
 
 In a TOML config these are the ``[joint]`` table with ``[joint.profile]``, ``[joint.law]`` and,
 for shear box genesis with non-unified sizes, ``[joint.upper]`` / ``[joint.lower]``::
@@ -36,12 +36,12 @@ _STRICT = ConfigDict(extra="forbid", frozen=True)
 
 
 class SmoothJointConfig(BaseModel):
-    """Smooth-joint micro-parameters (PFC names; docs/models/smooth_joint.md). Paper 002 Table 1
-    (SBG, mortar): sj_kn 11.6 GPa/m, sj_ks 4.5 GPa/m, sj_fric 0.7.
+    """Smooth-joint micro-parameters (PFC names; docs/models/smooth_joint.md). The improved
+    shear box genesis study's Table 1 (SBG, mortar): sj_kn 11.6 GPa/m, sj_ks 4.5 GPa/m, sj_fric 0.7.
 
     The normal stiffness is either linear (``sj_kn``) or the Barton-Bandis closure (all four of
-    ``sj_bb_kini``, ``sj_bb_vm``, ``sj_bb_kwall``, ``sj_bb_dmax``; paper 002 Table 4: 6 GPa/m,
-    0.397 mm, 100 GPa/m, 0.3 mm).
+    ``sj_bb_kini``, ``sj_bb_vm``, ``sj_bb_kwall``, ``sj_bb_dmax``; the improved shear box genesis
+    study's Table 4: 6 GPa/m, 0.397 mm, 100 GPa/m, 0.3 mm).
 
     ``sj_closure``: ``"incremental"`` (default, PFC's) accumulates the closure from the moment two
     discs touch, so a pair that meets sideways while the blocks interpenetrate starts unloaded
@@ -152,7 +152,8 @@ class ProfileConfig(BaseModel):
 
     - ``planar``: a straight joint, inclined by ``angle`` (deg, counter-clockwise; default 0).
     - ``sawtooth``: regular teeth of asperity ``angle`` and ``base`` (or ``count`` teeth).
-    - ``jrc``: a PHV random profile of roughness ``jrc`` (paper 000 eq. 2), from ``seed``.
+    - ``jrc``: a PHV random profile of roughness ``jrc`` (eq. 2 of the soft gypsum joint study),
+      from ``seed``.
     - ``sinusoid``: ``amplitude`` and ``wavelength``.
     - ``file``: a digitised profile (.csv/.txt/.dxf), coordinates in ``unit``.
     """
@@ -215,8 +216,9 @@ SPECIMEN_ONLY = ("platen_emod", "platen_fric")
 
 
 class BlockSizes(BaseModel):
-    """Radius range of one block in shear box genesis (paper 002's non-unified generation) and,
-    optionally, its own rock micro-parameters (paper 002 Table 2 gives each block its own):
+    """Radius range of one block in shear box genesis (the improved shear box genesis study's
+    non-unified generation) and, optionally, its own rock micro-parameters (that study's Table 2
+    gives each block its own):
     ``material`` holds only the fields that differ from the specimen's ``[material]``; the rest
     are the specimen's."""
 
@@ -250,9 +252,10 @@ class BlockSizes(BaseModel):
 class JointConfig(BaseModel):
     """One joint across a rectangular specimen and how it is made.
 
-    ``method = "shear_box"`` (default, paper 002): the two blocks are generated apart against a
-    temporary wall along the profile, each with its own radius range (``upper`` / ``lower``,
-    default the packing's), then merged. ``"cut"``: one packing, cut along the profile.
+    ``method = "shear_box"`` (default, as in the improved shear box genesis study): the two blocks
+    are generated apart against a temporary wall along the profile, each with its own radius range
+    (``upper`` / ``lower``, default the packing's), then merged. ``"cut"``: one packing, cut along
+    the profile.
     ``side_checking`` (default on) makes every contact that ever forms across the joint a smooth
     joint; switch it off only to see why it matters.
     """

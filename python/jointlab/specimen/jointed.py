@@ -1,9 +1,9 @@
-"""A specimen with one joint across it, made from a :class:`JointConfig` (issue 5).
+"""A specimen with one joint across it, made from a :class:`JointConfig`.
 
 ``build_jointed_specimen(packing, material, joint)`` is the one entry point every jointed test
 (direct shear, closure) uses. Methods: ``"cut"`` (one packing, cut along the profile) and
 ``"shear_box"`` (the blocks generated apart against the profile as a temporary wall, each with
-its own radius range; paper 002). docs/specimen.md compares them.
+its own radius range; the improved shear box genesis study). docs/specimen.md compares them.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ JOINT_LAW = "joint"
 class JointedSpecimen:
     """The specimen, the joint's index in the world, its polyline (m, specimen frame, from the
     left edge to the right one) and the side of every disc (True: above the joint, side 2 of
-    MODELS.md section 3). ``block_porosity``: 1 - (disc area) / (block area) of the discs on
+    docs/models/smooth_joint.md). ``block_porosity``: 1 - (disc area) / (block area) of the discs on
     each side ("lower", "upper"; a cut specimen's discs straddling the profile count whole on
     their centre's side). ``joint_bonds``: bonded smooth joints (a joint law with strengths)."""
 

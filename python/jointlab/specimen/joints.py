@@ -1,13 +1,13 @@
-"""Joints in a specimen (issue 5): placing a profile across it, checking that it fits, and
+"""Joints in a specimen: placing a profile across it, checking that it fits, and
 adding it to the world.
 
 A joint is a polyline across the specimen: a rough profile, a saw-tooth, an inclined segment.
 Adding it to a world (the engine's ``add_joint``) records every disc's side of it and re-makes
 the contacts across it as smooth joints (removing any bond); with joint-side checking (on by
-default) every contact that forms across it later is a smooth joint too. The "cut" method adds
-it to a generated specimen; shear box genesis (paper 002) generates the two blocks apart
-against the profile (:func:`shear_box_divider` checks the profile for it) and adds the joint to
-the test world before any bond goes in.
+default) every contact that forms across it later is a smooth joint too. The "cut" method adds it to
+a generated specimen; shear box genesis (the improved shear box genesis study) generates the two
+blocks apart against the profile (:func:`shear_box_divider` checks the profile for it) and adds the
+joint to the test world before any bond goes in.
 """
 
 from __future__ import annotations
@@ -190,7 +190,8 @@ def _self_intersection(pts: np.ndarray) -> tuple[int, int] | None:
 
 def check_max_closure(law: SmoothJointConfig, smallest: dict[str, float]) -> None:
     """Refuse a Barton-Bandis maximum allowed closure that is not below the smallest particle
-    diameter (MODELS.md section 3; paper 002 section 3.2): past it the joint closes by more
+    diameter (docs/models/smooth_joint.md; the improved shear box genesis study,
+    section 3.2): past it the joint closes by more
     than a disc across before the joint-wall stiffness takes over, and discs pass through the
     joint. ``smallest`` maps the config field of each radius range's r_min to its value (m)."""
     if law.sj_bb_dmax is None:

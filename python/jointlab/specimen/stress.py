@@ -11,7 +11,7 @@ import numpy as np
 def average_stress(world, area: float) -> np.ndarray:
     """Average stress tensor of the assembly (Pa, compression positive), 2 x 2 symmetric.
 
-    Love's formula (Potyondy & Cundall 2004, MODELS.md section 8 with the porosity factor
+    Love's formula (Potyondy & Cundall 2004, docs/engine.md "Measurements", with the porosity factor
     folded into the container area): sigma_ij = (1 / A) sum_c f_i l_j over the contacts c,
     f the force on body b and l the branch vector from body a's centre to b's (particle
     pairs), or from the contact point to the particle's centre (wall contacts). A compressive

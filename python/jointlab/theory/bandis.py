@@ -1,4 +1,5 @@
-"""Barton-Bandis closure hyperbola (Bandis, Lumsden & Barton 1983; paper 002 section 3.4).
+"""Barton-Bandis closure hyperbola (Bandis, Lumsden & Barton 1983; the improved shear box
+genesis study, section 3.4).
 
 With closure delta >= 0 (the joint closing, compression positive), initial normal stiffness
 k_ni (Pa/m) and maximum closure V_m (m)::
@@ -7,10 +8,12 @@ k_ni (Pa/m) and maximum closure V_m (m)::
     delta   = sigma_n V_m / (k_ni V_m + sigma_n)
     k_n     = d sigma_n / d delta = k_ni / (1 - delta / V_m)^2 = k_ni (1 + sigma_n / (k_ni V_m))^2
 
-Paper 002 distinguishes V_m in this hyperbola ("compression displacement limit" delta_lim) from
-the closure actually measured in the lab (delta_max); ``v_m`` here is the former.
+The improved shear box genesis study distinguishes V_m in this hyperbola ("compression displacement
+limit" delta_lim) from the closure actually measured in the lab (delta_max); ``v_m`` here is the
+former.
 
-The smooth joint's closure law (MODELS.md section 3, paper 002 section 3.2) follows the hyperbola
+The smooth joint's closure law (docs/models/smooth_joint.md; the improved shear box genesis
+study, section 3.2) follows the hyperbola
 up to the maximum allowed closure d_max < V_m and the joint-wall stiffness k_wall beyond::
 
     sigma_n = k_ni d_max / (1 - d_max / V_m) + k_wall (delta - d_max)      (delta > d_max)

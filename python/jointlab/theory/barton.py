@@ -1,14 +1,15 @@
 """Barton's JRC-JCS criterion, Barton-Bandis scale corrections and the peak dilation angle.
 
-Peak shear strength (Barton 1973; Barton & Choubey 1977; paper 000 eq. 1), compression
+Peak shear strength (Barton 1973; Barton & Choubey 1977; eq. 1 of the soft gypsum joint
+study), compression
 positive::
 
     tau = sigma_n tan( phi + JRC log10(JCS / sigma_n) )
 
 with phi = phi_b (basic friction angle, fresh joints) or phi_r (residual, weathered joints;
 Barton & Choubey 1977 estimate phi_r = (phi_b - 20 deg) + 20 deg r / R from Schmidt rebounds).
-Check (paper 000): JRC 16.8, JCS 4.42 MPa, phi_b 37.5 deg give 0.572, 1.124, 1.884 MPa at
-sigma_n = 0.4, 1, 2 MPa.
+Check (the soft gypsum joint study): JRC 16.8, JCS 4.42 MPa, phi_b 37.5 deg give 0.572, 1.124, 1.884
+MPa at sigma_n = 0.4, 1, 2 MPa.
 
 Scale corrections (Barton & Bandis 1982), lab length L0 to field length Ln::
 

@@ -1,4 +1,5 @@
-"""Constant normal stiffness (CNS) boundary (paper 003 eq. 16; Indraratna et al. 2015).
+"""Constant normal stiffness (CNS) boundary (eq. 16 of the CNS roughness study; Indraratna et al.
+2015).
 
 d sigma_n = k_cns d delta_n, so from the start of shearing::
 
@@ -6,7 +7,8 @@ d sigma_n = k_cns d delta_n, so from the start of shearing::
 
 Compression positive; delta_n is the normal displacement of the joint, positive for dilation
 (opening), so a dilating joint pushes against the spring and its normal stress rises. CNL is the
-special case k_cns = 0. Paper 003 used k_cns = 0.5, 1 and 1.5 GPa/m from sigma_n0 = 0.5 MPa.
+special case k_cns = 0. The CNS roughness study used k_cns = 0.5, 1 and 1.5 GPa/m from sigma_n0 =
+0.5 MPa.
 """
 
 from __future__ import annotations

@@ -3,8 +3,8 @@
     I = gamma_dot d sqrt(rho / P)
 
 with shear rate gamma_dot (1/s), mean particle diameter d (m), particle density rho (kg/m^3) and
-confining pressure P (Pa). I << 1 is quasi-static; jointlab warns above 1e-3 (DESIGN.md), where
-paper 001 places the transition to dense flow (its own tests ran at I = 2.7e-5).
+confining pressure P (Pa). I << 1 is quasi-static; jointlab warns above 1e-3, where the
+joint geometry study places the transition to dense flow (its own tests ran at I = 2.7e-5).
 """
 
 from __future__ import annotations

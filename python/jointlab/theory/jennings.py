@@ -1,4 +1,5 @@
-"""Jennings' criterion for non-persistent joints (Jennings 1970; paper 004 eqs. 1-4).
+"""Jennings' criterion for non-persistent joints (Jennings 1970; eqs. 1-4 of the non-persistent
+joint study).
 
 Joint persistence eta = L_j / (L_j + L_r) (joint length over joint plus rock-bridge length).
 The joint (c_j, phi_j) and the intact bridges (c_0, phi_0) are weighted by length::
@@ -18,7 +19,7 @@ from jointlab.theory._validate import CriterionError, angle_deg, as_array, non_n
 
 
 def persistence(joint_length: float, bridge_length: float) -> float:
-    """eta = L_j / (L_j + L_r) (paper 004 eq. 1)."""
+    """eta = L_j / (L_j + L_r) (non-persistent joint study, eq. 1)."""
     lj = float(non_negative(joint_length, "joint_length"))
     lr = float(non_negative(bridge_length, "bridge_length"))
     if lj + lr <= 0:
@@ -41,7 +42,8 @@ def jennings_parameters(
     c_intact: float,
     phi_intact_deg: float,
 ) -> tuple[float, float]:
-    """Equivalent (cohesion Pa, friction angle deg) of the shear plane (paper 004 eqs. 2, 3)."""
+    """Equivalent (cohesion Pa, friction angle deg) of the shear plane (non-persistent joint study,
+    eqs. 2, 3)."""
     eta = _eta(persistence)
     cj, c0 = float(non_negative(c_joint, "c_joint")), float(non_negative(c_intact, "c_intact"))
     tj = math.tan(math.radians(float(angle_deg(phi_joint_deg, "phi_joint_deg"))))
@@ -58,7 +60,8 @@ def jennings_shear_strength(
     c_intact: float,
     phi_intact_deg: float,
 ):
-    """Shear strength (Pa) of the plane at ``normal_stress`` (Pa) (paper 004 eq. 4)."""
+    """Shear strength (Pa) of the plane at ``normal_stress`` (Pa) (non-persistent joint study, eq.
+    4)."""
     eta = _eta(persistence)
     s = as_array(normal_stress, "normal_stress")
     tj = math.tan(math.radians(float(angle_deg(phi_joint_deg, "phi_joint_deg"))))
