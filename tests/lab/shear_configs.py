@@ -55,10 +55,10 @@ def config(**sections) -> ShearConfig:
     return ShearConfig.model_validate(data)
 
 
-# Paper 002's planar mortar joint at 7 MPa (20% of the mortar's UCS, its Fig. 2): Table 1's rock
-# (E 5.2 GPa, kn/ks 1.4, friction 0.6, bonds 21.8 MPa) with discs twice its size (0.5-0.6 mm,
-# ~560 discs: the test must stay short) and the improved joint: Table 4's Barton-Bandis closure
-# with its maximum closure, in the geometric closure mode.
+# The improved shear box genesis study's planar mortar joint at 7 MPa (20% of the mortar's
+# UCS, its Fig. 2): Table 1's rock (E 5.2 GPa, kn/ks 1.4, friction 0.6, bonds 21.8 MPa) with
+# discs twice its size (0.5-0.6 mm, ~560 discs: the test must stay short) and the improved
+# joint: Table 4's Barton-Bandis closure with its maximum closure, in the geometric closure mode.
 MORTAR = {
     "emod": "5.2 GPa",
     "kratio": 1.4,

@@ -40,7 +40,7 @@ from jointlab.specimen.jointed import JointedSpecimen
 from jointlab.specimen.joints import cut_joint
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "closure_quick.toml"
-# Paper 002 Table 4.
+# The improved shear box genesis study's Table 4.
 LAW = SmoothJointConfig(
     sj_ks=0.0,
     sj_fric=0.7,

@@ -128,7 +128,7 @@ def test_the_demo_config_is_packaged_and_valid():
     from jointlab.config import load_config
 
     cfg = load_config(DEMO_CONFIG, ShearConfig)
-    # Paper 000: JRC 16.8, JCS 4.42 MPa, phi_b 37.5 deg, CNL at 1 MPa.
+    # The soft gypsum joint study: JRC 16.8, JCS 4.42 MPa, phi_b 37.5 deg, CNL at 1 MPa.
     assert cfg.joint.profile.kind == "jrc" and cfg.joint.profile.jrc == 16.8
     assert cfg.theory.jcs == 4.42e6 and cfg.normal.stress == 1e6 and cfg.normal.k_cns is None
     assert cfg.inertial_number() < 1e-3

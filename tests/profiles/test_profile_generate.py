@@ -108,7 +108,7 @@ def test_sawtooth_height_and_tooth_count():
 
 
 def test_irregular_sawtooth_angles_in_order():
-    # Paper 002: 10, 20, 30 deg asperities in order, each symmetric.
+    # The improved shear box genesis study: 10, 20, 30 deg asperities in order, each symmetric.
     p = irregular_sawtooth_profile([10, 20, 30], 0.01, repeat=2)
     assert p.length == pytest.approx(0.06)
     ang = p.segment_angles_deg

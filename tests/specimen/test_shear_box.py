@@ -186,8 +186,8 @@ def test_block_radius_ranges_are_their_own(built):
         assert rb.min() >= 0.97 * lo
         assert rb.max() <= 1.2 * hi
         assert np.mean(rb > 1.03 * hi) < 0.05
-    # Paper 002's non-unified generation: the blocks' mean radii differ by the ratio asked
-    # for (2.5), up to the blocks' separate scalings (measured 2.48).
+    # The improved shear box genesis study's non-unified generation: the blocks' mean radii differ
+    # by the ratio asked for (2.5), up to the blocks' separate scalings (measured 2.48).
     assert means["upper"] / means["lower"] == pytest.approx(2.5, abs=0.05)
     # Each block holds the discs of its range that fill its own area at the target porosity:
     # N = round(A (1 - n) / (pi E[r^2])), E[r^2] = (a^2 + ab + b^2) / 3 (docs/specimen.md).
@@ -300,8 +300,8 @@ def test_block_radius_range_too_large_for_its_block():
 
 
 def bb_law(dmax: str) -> dict:
-    # Paper 002 Table 4's Barton-Bandis closure, with a closure limit (0.9 mm) that lets
-    # delta_max go past the discs' diameters here.
+    # The improved shear box genesis study's Table 4 Barton-Bandis closure, with a closure limit
+    # (0.9 mm) that lets delta_max go past the discs' diameters here.
     return dict(
         LAW,
         sj_kn=None,

@@ -82,15 +82,15 @@ def test_floaters_at_or_below_target(js):
 
 
 def test_each_block_gets_its_own_material():
-    # Paper 002 Table 2: the upper block's rock differs from the lower one's (5.9 / 5.2 GPa,
-    # kn/ks 1.57 / 1.4, strengths 23 / 21.8 MPa). Here on a small specimen (12 x 9 mm, ~170
-    # discs): the upper block's in-block contacts use its own law ("rock_upper", after rock,
-    # platen, joint and the divider's), the lower block's "rock", and every contact across is
-    # the joint. The linear part's normal stiffness is the deformability method's,
-    # kn = 2 min(r) E / (r_a + r_b): a contact's overlap / normal force per unit kn at its own
-    # E is the same in both blocks only if each uses its own E; compared by the contacts'
-    # medians of Fn / (overlap 2 min(r) / (r_a + r_b)), which is E for the linear part (the
-    # bond part, installed at the locked-in state, only adds what the seating changed).
+    # The improved shear box genesis study's Table 2: the upper block's rock differs from the lower
+    # one's (5.9 / 5.2 GPa, kn/ks 1.57 / 1.4, strengths 23 / 21.8 MPa). Here on a small specimen (12
+    # x 9 mm, ~170 discs): the upper block's in-block contacts use its own law ("rock_upper", after
+    # rock, platen, joint and the divider's), the lower block's "rock", and every contact across is
+    # the joint. The linear part's normal stiffness is the deformability method's, kn = 2 min(r) E /
+    # (r_a + r_b): a contact's overlap / normal force per unit kn at its own E is the same in both
+    # blocks only if each uses its own E; compared by the contacts' medians of Fn / (overlap 2
+    # min(r) / (r_a + r_b)), which is E for the linear part (the bond part, installed at the
+    # locked-in state, only adds what the seating changed).
     upper = dict(
         r_min=0.0003,
         r_max=0.0005,

@@ -102,7 +102,8 @@ def test_same_seed_same_specimen_any_threads():
 
 @pytest.mark.validation
 def test_regions_get_their_own_sizes():
-    # Paper 000's layers: coarse discs above and below a fine middle band (radius ratio 2).
+    # The soft gypsum joint study's layers: coarse discs above and below a fine middle band
+    # (radius ratio 2).
     fine = (0.00025, 0.0004)
     cfg = packing(
         width=0.03,

@@ -15,7 +15,8 @@ from jointlab.theory import (
 
 
 def test_cns_by_hand():
-    # Paper 003 setting: sigma_n0 = 0.5 MPa, k_cns = 1 GPa/m; 0.4 mm dilation adds 0.4 MPa.
+    # The CNS roughness study's setting: sigma_n0 = 0.5 MPa, k_cns = 1 GPa/m; 0.4 mm dilation
+    # adds 0.4 MPa.
     assert cns_normal_stress(0.4e-3, sigma_n0=0.5e6, k_cns=1e9) == pytest.approx(0.9e6)
     # Contraction lowers the stress; k_cns = 0 is CNL.
     assert cns_normal_stress(-0.1e-3, sigma_n0=0.5e6, k_cns=1e9) == pytest.approx(0.4e6)
