@@ -12,9 +12,11 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Annotated
+from dataclasses import dataclass
+from typing import Annotated, Any
 
-from pydantic import BeforeValidator
+from pydantic import BeforeValidator, GetJsonSchemaHandler
+from pydantic_core import CoreSchema
 
 from jointlab.errors import JointlabError
 
@@ -135,14 +137,63 @@ def _validator(kind: str) -> BeforeValidator:
     return BeforeValidator(lambda v: parse_quantity(v, kind))
 
 
+# What a bare number means for each kind (angles are degrees; the rest SI), and an example of
+# each as a lab sheet writes it.
+BARE_UNIT = {
+    "length": ("m", "0.5 mm"),
+    "stress": ("Pa", "1 MPa"),
+    "force": ("N", "10 kN"),
+    "time": ("s", "10 min"),
+    "angle": ("deg", "30 deg"),
+    "velocity": ("m/s", "0.5 mm/min"),
+    "stiffness_per_area": ("Pa/m", "1 GPa/m"),
+    "stiffness": ("N/m", "1 MN/m"),
+    "density": ("kg/m3", "2650 kg/m3"),
+    "rate": ("1/s", "0.01 1/s"),
+}
+
+
+@dataclass(frozen=True)
+class _QuantitySchema:
+    """The JSON schema of a quantity field: the number (with the field's bounds, in BARE_UNIT)
+    or a string with a unit, so that an editor checking a TOML file against the schema accepts
+    "1 MPa" as the config does."""
+
+    kind: str
+
+    def __get_pydantic_json_schema__(
+        self, core_schema: CoreSchema, handler: GetJsonSchemaHandler
+    ) -> dict[str, Any]:
+        number = handler(core_schema)
+        if self.kind == "angle":
+            # The field's bounds hold for the stored radians; a bare number is read in degrees.
+            for key in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+                if key in number:
+                    number[key] = math.degrees(number[key])
+        text = {
+            "type": "string",
+            "pattern": r"^\s*[-+0-9.eE]+\s*\S*\s*$",
+            "examples": [BARE_UNIT[self.kind][1]],
+        }
+        return {
+            "anyOf": [number, text],
+            "description": f"a number in {BARE_UNIT[self.kind][0]} or a string with a unit "
+            f"({', '.join(_sample_units(UNITS[self.kind]))})",
+        }
+
+
+def _quantity(kind: str) -> Any:
+    return Annotated[float, _validator(kind), _QuantitySchema(kind)]
+
+
 # Pydantic field types: a config field typed ``Stress`` accepts 1e6 or "1 MPa" and stores 1e6.
-Length = Annotated[float, _validator("length")]
-Stress = Annotated[float, _validator("stress")]
-Force = Annotated[float, _validator("force")]
-Time = Annotated[float, _validator("time")]
-Angle = Annotated[float, _validator("angle")]
-Velocity = Annotated[float, _validator("velocity")]
-StiffnessPerArea = Annotated[float, _validator("stiffness_per_area")]
-Stiffness = Annotated[float, _validator("stiffness")]
-Density = Annotated[float, _validator("density")]
-Rate = Annotated[float, _validator("rate")]
+Length = _quantity("length")
+Stress = _quantity("stress")
+Force = _quantity("force")
+Time = _quantity("time")
+Angle = _quantity("angle")
+Velocity = _quantity("velocity")
+StiffnessPerArea = _quantity("stiffness_per_area")
+Stiffness = _quantity("stiffness")
+Density = _quantity("density")
+Rate = _quantity("rate")

@@ -7,7 +7,7 @@ import importlib
 import typer
 
 # One module per family; add a name here when a family lands.
-FAMILIES: list[str] = ["profile", "lab", "shear"]
+FAMILIES: list[str] = ["profile", "lab", "shear", "schema"]
 
 
 def register_all(app: typer.Typer) -> None:
