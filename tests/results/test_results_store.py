@@ -11,7 +11,7 @@ from pydantic import BaseModel
 
 from jointlab.errors import JointlabError
 from jointlab.results import ResultsError, RunFolder
-from jointlab.results.store import atomic_write, display_factor, summary_unit
+from jointlab.results.files import atomic_write, display_factor, summary_unit
 
 
 def test_new_folder_and_non_empty_refused(tmp_path):

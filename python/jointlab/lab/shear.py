@@ -29,13 +29,9 @@ from jointlab.lab.shear_config import ShearConfig
 from jointlab.lab.shear_measure import ShearGauge, circle_centres
 from jointlab.lab.shear_results import finish
 from jointlab.results.checkpoint import Checkpointer
+from jointlab.results.files import atomic_write
 from jointlab.results.progress import Progress, StageLog
-from jointlab.results.store import (
-    CHECKPOINT_DIR,
-    RunFolder,
-    atomic_write,
-    read_checkpoint_state,
-)
+from jointlab.results.store import CHECKPOINT_DIR, RunFolder, read_checkpoint_state
 from jointlab.specimen.jointed import build_jointed_specimen
 from jointlab.theory.inertial import QUASI_STATIC_LIMIT
 

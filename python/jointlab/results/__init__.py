@@ -2,6 +2,8 @@
 
 - :mod:`~jointlab.results.store`: :class:`RunFolder` (config.toml, provenance.json, histories as
   CSV + Parquet, tables such as cracks.csv, summary.json)
+- :mod:`~jointlab.results.files`: what they all write with (:class:`ResultsError`, atomic
+  writes, plain values, display units)
 - :mod:`~jointlab.results.vtk`: VTK .vtp snapshots and .pvd series for ParaView
 - :mod:`~jointlab.results.plots`: PNG plots (curves, force chains, crack maps, profiles)
 - :mod:`~jointlab.results.report`: report.html showing all of it
@@ -13,8 +15,9 @@ are imported only by the modules that need them.
 """
 
 from jointlab.results.checkpoint import Checkpointer
+from jointlab.results.files import ResultsError
 from jointlab.results.progress import Progress
-from jointlab.results.store import History, ResultsError, RunFolder
+from jointlab.results.store import History, RunFolder
 from jointlab.results.vtk import Series, Snapshots, read_vtp
 
 __all__ = [

@@ -31,15 +31,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from jointlab.results.store import (
-    CHECKPOINT_DIR,
-    STATE_FILE,
-    ResultsError,
-    RunFolder,
-    atomic_write,
-    read_checkpoint_state,
-    to_plain,
-)
+from jointlab.results.files import ResultsError, atomic_write, to_plain
+from jointlab.results.store import CHECKPOINT_DIR, STATE_FILE, RunFolder, read_checkpoint_state
 
 #: Version of state.json's layout.
 STATE_FORMAT_VERSION = 1

@@ -18,7 +18,7 @@ from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from jointlab.results.store import ResultsError, check_lengths, display_factor
+from jointlab.results.files import ResultsError, check_lengths, display_factor
 
 DPI = 150
 SIZE = (7.0, 4.5)  # inches: 1050 x 675 pixels at DPI

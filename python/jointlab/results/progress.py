@@ -21,7 +21,7 @@ import math
 import time
 from typing import Any
 
-from jointlab.results.store import ResultsError, display_factor
+from jointlab.results.files import ResultsError, display_factor
 
 
 class Progress:

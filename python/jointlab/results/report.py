@@ -17,7 +17,8 @@ from typing import Any
 
 import jinja2
 
-from jointlab.results.store import RunFolder, atomic_write, drop_none, summary_unit, to_plain
+from jointlab.results.files import atomic_write, drop_none, summary_unit, to_plain
+from jointlab.results.store import RunFolder
 from jointlab.results.vtk import read_pvd
 
 _TEMPLATE = """<!DOCTYPE html>

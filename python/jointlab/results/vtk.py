@@ -25,7 +25,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from jointlab.results.store import ResultsError, atomic_write, check_lengths
+from jointlab.results.files import ResultsError, atomic_write, check_lengths
 
 _VTK_TYPES = {
     np.dtype("<f8"): "Float64",

@@ -16,10 +16,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+import jointlab.specimen.packing as pk
+import jointlab.specimen.stress as st
 from jointlab.engine import World
 from jointlab.errors import JointlabError
-from jointlab.specimen import packing as pk
-from jointlab.specimen import stress as st
 from jointlab.specimen.config import MaterialConfig, PackingConfig
 from jointlab.specimen.divider import BLOCKS, Divider
 
