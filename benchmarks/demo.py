@@ -21,8 +21,8 @@ from pathlib import Path
 
 from jointlab.commands.shear import DEMO_CONFIG
 from jointlab.config import load_config
-from jointlab.lab.shear import run_shear
-from jointlab.lab.shear_config import ShearConfig
+from jointlab.lab.shear.config import ShearConfig
+from jointlab.lab.shear.run import run_shear
 
 
 def main() -> None:

@@ -21,7 +21,7 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "lab"))
 from shear_configs import config, mortar_config  # noqa: E402
 
-from jointlab.lab.shear import run_shear  # noqa: E402
+from jointlab.lab.shear.run import run_shear  # noqa: E402
 
 
 def planar(stress: float, start: str, ks: str, closure: str):

@@ -5,7 +5,7 @@ import copy
 
 import pytest
 
-from jointlab.lab.shear_config import ShearConfig
+from jointlab.lab.shear.config import ShearConfig
 
 BASE = {
     "threads": 1,

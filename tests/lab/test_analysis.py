@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from jointlab.errors import JointlabError
-from jointlab.lab.analysis import PostPeakStop, peak, poisson_at_strain, secant_at_fraction
+from jointlab.lab.platen.analysis import PostPeakStop, peak, poisson_at_strain, secant_at_fraction
 
 
 def elastic_brittle(e_mod=10e9, ucs=30e6, n=400):

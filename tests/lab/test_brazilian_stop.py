@@ -9,8 +9,8 @@ import pytest
 from pydantic import ValidationError
 from specimens import copy
 
-from jointlab.lab.analysis import PostPeakStop
-from jointlab.lab.brazilian import BrazilianConfig, SplitStop, squeeze, summarize
+from jointlab.lab.platen.analysis import PostPeakStop
+from jointlab.lab.platen.brazilian import BrazilianConfig, SplitStop, squeeze, summarize
 from jointlab.specimen import build_specimen
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "gypsum_brazilian.toml"

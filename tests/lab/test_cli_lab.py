@@ -8,12 +8,12 @@ import pytest
 
 from jointlab.cli import main
 from jointlab.config import load_config
-from jointlab.lab.biaxial import BiaxialConfig
-from jointlab.lab.brazilian import BrazilianConfig
-from jointlab.lab.closure import ClosureConfig
-from jointlab.lab.shear_config import ShearConfig
-from jointlab.lab.tension import TensionConfig
-from jointlab.lab.ucs import UCSConfig
+from jointlab.lab.closure.run import ClosureConfig
+from jointlab.lab.platen.biaxial import BiaxialConfig
+from jointlab.lab.platen.brazilian import BrazilianConfig
+from jointlab.lab.platen.tension import TensionConfig
+from jointlab.lab.platen.ucs import UCSConfig
+from jointlab.lab.shear.config import ShearConfig
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 MODELS = {

@@ -2,7 +2,7 @@
 folder and the command line. The aligned rows (320 discs) run in the fast tier; the example's
 random cut joint (557 discs) in the validation tier.
 
-What the measurement should give (lab/closure_theory.py): every contact across the joint
+What the measurement should give (lab/closure/theory.py): every contact across the joint
 carries A_i sigma_law(delta_i), A_i = 2 min(r1, r2). The closure gauge reads the blocks'
 displacement at the centres of the discs on the joint surface, with the blocks' own strain
 removed by its fit, so for blocks that approach rigidly each contact's closure is the gauge's
@@ -26,8 +26,8 @@ from pydantic import ValidationError
 from jointlab.cli import main
 from jointlab.engine import World
 from jointlab.errors import JointlabError
-from jointlab.lab.closure import ClosureConfig, ClosureLoading, load_closure
-from jointlab.lab.closure_theory import (
+from jointlab.lab.closure.run import ClosureConfig, ClosureLoading, load_closure
+from jointlab.lab.closure.theory import (
     RigidBlockClosure,
     calibrate_micro_law,
     law_closure,

@@ -11,10 +11,10 @@ from pydantic import ValidationError
 from specimens import MATERIAL, SIZES, build, copy, material, packing, sizes
 
 from jointlab.errors import JointlabError
-from jointlab.lab.biaxial import BiaxialConfig, confine_and_load, fit_principal, run_biaxial
-from jointlab.lab.brazilian import BrazilianConfig, run_brazilian
-from jointlab.lab.tension import TensionConfig, pull
-from jointlab.lab.tension import summarize as tension_summary
+from jointlab.lab.platen.biaxial import BiaxialConfig, confine_and_load, fit_principal, run_biaxial
+from jointlab.lab.platen.brazilian import BrazilianConfig, run_brazilian
+from jointlab.lab.platen.tension import TensionConfig, pull
+from jointlab.lab.platen.tension import summarize as tension_summary
 
 FAST = {"strain_rate": 1.0, "sample_every": 100}
 DIAMETER = {"small": 0.018, "base": 0.03}

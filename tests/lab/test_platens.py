@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from jointlab.engine import World
-from jointlab.lab.analysis import PostPeakStop, secant_at_fraction
-from jointlab.lab.platens import LateralGauge, drive_platens
+from jointlab.lab.platen.analysis import PostPeakStop, secant_at_fraction
+from jointlab.lab.platen.platens import LateralGauge, drive_platens
 
 
 def column_lattice(nx=5, ny=10, r=1e-3, kn=1e7):

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from shear_configs import BOXES, boxes, config
 
-from jointlab.lab.shear import run_shear
+from jointlab.lab.shear.run import run_shear
 from jointlab.results.vtk import read_pvd, read_vtp
 
 MU, SIGMA = 0.5, 1e6

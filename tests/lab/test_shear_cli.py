@@ -9,9 +9,9 @@ import tomli_w
 from shear_configs import BASE, BOXES, boxes
 
 from jointlab.cli import main
-from jointlab.lab import shear as shear_mod
-from jointlab.lab.shear import run_shear
-from jointlab.lab.shear_config import ShearConfig
+from jointlab.lab.shear import run as shear_mod
+from jointlab.lab.shear.config import ShearConfig
+from jointlab.lab.shear.run import run_shear
 
 
 def write(tmp_path, name="shear.toml", **sections):

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from shear_configs import SMALL, config
 
-from jointlab.lab.envelope import run_envelope, variants, write_envelope
+from jointlab.lab.shear.envelope import run_envelope, variants, write_envelope
 from jointlab.theory.barton import barton_peak_shear_strength
 from jointlab.theory.mohr_coulomb import fit_mohr_coulomb
 

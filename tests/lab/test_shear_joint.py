@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from shear_configs import MEAN_DIAMETER, MU_SIGMA, config, mortar_config
 
-from jointlab.lab.shear import run_shear
+from jointlab.lab.shear.run import run_shear
 from jointlab.results.vtk import read_pvd, read_vtp
 
 pytestmark = pytest.mark.validation

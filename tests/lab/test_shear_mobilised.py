@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from shear_configs import MEAN_DIAMETER, MU_SIGMA, mortar_config
 
-from jointlab.lab.shear import run_shear
+from jointlab.lab.shear.run import run_shear
 
 pytestmark = pytest.mark.validation  # an 11 mm shear of 560 discs
 

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from shear_configs import BOXES, boxes, config
 
-from jointlab.lab.shear import run_shear
+from jointlab.lab.shear.run import run_shear
 
 ANGLE, SIGMA0, MU = 20.0, 0.2e6, 0.5
 

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from specimens import SIZES, build, copy, material, packing, sizes
 
-from jointlab.lab.ucs import UCSConfig, compress, run_ucs, summarize
+from jointlab.lab.platen.ucs import UCSConfig, compress, run_ucs, summarize
 
 
 def config(size, **kw):

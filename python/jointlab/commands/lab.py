@@ -12,31 +12,31 @@ import typer
 # function listed in BASE_DIR also gets the config file's folder (for the files it names).
 TESTS = {
     "ucs": (
-        "jointlab.lab.ucs",
+        "jointlab.lab.platen.ucs",
         "UCSConfig",
         "run_ucs",
         [("ucs_pa", "MPa"), ("young_modulus_pa", "GPa"), ("poisson_ratio", "")],
     ),
     "brazilian": (
-        "jointlab.lab.brazilian",
+        "jointlab.lab.platen.brazilian",
         "BrazilianConfig",
         "run_brazilian",
         [("tensile_strength_pa", "MPa")],
     ),
     "tension": (
-        "jointlab.lab.tension",
+        "jointlab.lab.platen.tension",
         "TensionConfig",
         "run_tension",
         [("tensile_strength_pa", "MPa")],
     ),
     "biaxial": (
-        "jointlab.lab.biaxial",
+        "jointlab.lab.platen.biaxial",
         "BiaxialConfig",
         "run_biaxial",
         [("cohesion_pa", "MPa"), ("friction_angle_deg", "deg")],
     ),
     "closure": (
-        "jointlab.lab.closure",
+        "jointlab.lab.closure.run",
         "ClosureConfig",
         "run_closure",
         [

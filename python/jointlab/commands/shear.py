@@ -51,21 +51,21 @@ def shear(
 ) -> None:
     """Shear the jointed specimen of CONFIG (CNL, or CNS with normal.k_cns)."""
     from jointlab.config import load_config
-    from jointlab.lab.shear_config import ShearConfig
+    from jointlab.lab.shear.config import ShearConfig
 
     cfg = load_config(config, ShearConfig)
     if threads is not None:
         cfg = cfg.model_copy(update={"threads": threads})
     base = config.resolve().parent
     if normal_stress is None and k_cns is None:
-        from jointlab.lab.shear import run_shear
+        from jointlab.lab.shear.run import run_shear
 
         summary = run_shear(
             cfg, out, overwrite=overwrite, progress=False if quiet else None, base_dir=base
         )
         _print(summary, out)
         return
-    from jointlab.lab.envelope import run_envelope
+    from jointlab.lab.shear.envelope import run_envelope
 
     stresses = parse_list(normal_stress, "stress") if normal_stress else None
     if stresses is not None and min(stresses) <= 0:
@@ -99,7 +99,7 @@ def resume(
     quiet: Annotated[bool, typer.Option(help="no progress line")] = False,
 ) -> None:
     """Continue a killed shear run from its last checkpoint."""
-    from jointlab.lab.shear import resume_shear
+    from jointlab.lab.shear.run import resume_shear
 
     _print(resume_shear(folder, progress=False if quiet else None), folder)
 
@@ -114,8 +114,8 @@ def demo(
     JCS 4.42 MPa, phi_b 37.5 deg, a 40 x 28 mm box of ~4000 discs: a few minutes on 2 cores.
     """
     from jointlab.config import load_config
-    from jointlab.lab.shear import run_shear
-    from jointlab.lab.shear_config import ShearConfig
+    from jointlab.lab.shear.config import ShearConfig
+    from jointlab.lab.shear.run import run_shear
 
     cfg = load_config(DEMO_CONFIG, ShearConfig)
     typer.echo(f"jointlab demo: {DEMO_CONFIG.name} into {out}")

@@ -1,6 +1,6 @@
 """The direct shear test: CNL or CNS shear of a jointed specimen in a shear box.
 
-Stages: build the jointed specimen (specimen/jointed.py), put it in the box (lab/shear_box.py),
+Stages: build the jointed specimen (specimen/jointed.py), put it in the box (lab/shear/box.py),
 consolidate (the top servo brings the normal stress to sigma_n0 and the specimen to
 equilibrium), then shear the moving half at a constant velocity to the target displacement,
 sampling every ``sample_every`` steps. The engine does every time step; Python reads a few
@@ -24,10 +24,10 @@ import numpy as np
 from jointlab.config import load_config
 from jointlab.engine import World
 from jointlab.errors import JointlabError
-from jointlab.lab.shear_box import ShearBox, build_shear_box
-from jointlab.lab.shear_config import ShearConfig
-from jointlab.lab.shear_measure import ShearGauge, circle_centres
-from jointlab.lab.shear_results import finish
+from jointlab.lab.shear.box import ShearBox, build_shear_box
+from jointlab.lab.shear.config import ShearConfig
+from jointlab.lab.shear.measure import ShearGauge, circle_centres
+from jointlab.lab.shear.results import finish
 from jointlab.results.checkpoint import Checkpointer
 from jointlab.results.files import atomic_write
 from jointlab.results.progress import Progress, StageLog

@@ -19,8 +19,8 @@ from pydantic import Field, field_validator
 
 from jointlab.engine import World
 from jointlab.errors import JointlabError
-from jointlab.lab.analysis import peak
-from jointlab.lab.common import (
+from jointlab.lab.platen.analysis import peak
+from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
     Strict,
@@ -29,7 +29,7 @@ from jointlab.lab.common import (
     quasi_static_check,
     specimen_summary,
 )
-from jointlab.lab.platens import PlatenRun, drive_platens
+from jointlab.lab.platen.platens import PlatenRun, drive_platens
 from jointlab.results import plots
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder

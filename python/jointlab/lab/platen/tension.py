@@ -10,8 +10,8 @@ import numpy as np
 from pydantic import Field
 
 from jointlab.engine import World
-from jointlab.lab.analysis import PostPeakStop, peak
-from jointlab.lab.common import (
+from jointlab.lab.platen.analysis import PostPeakStop, peak
+from jointlab.lab.platen.common import (
     LoadingConfig,
     Strict,
     crack_summary,
@@ -21,7 +21,7 @@ from jointlab.lab.common import (
     run_stats,
     specimen_summary,
 )
-from jointlab.lab.platens import PlatenRun
+from jointlab.lab.platen.platens import PlatenRun
 from jointlab.specimen import MaterialConfig, PackingConfig, Specimen
 
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from jointlab.errors import JointlabError
-from jointlab.lab.closure_theory import law_closure
+from jointlab.lab.closure.theory import law_closure
 from jointlab.specimen.joint_config import SmoothJointConfig
 
 # Fewest discs a band may hold: a line fit through fewer is noise.

@@ -11,8 +11,8 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from jointlab.engine import World
-from jointlab.lab.analysis import PostPeakStop, peak
-from jointlab.lab.common import (
+from jointlab.lab.platen.analysis import PostPeakStop, peak
+from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
     Strict,
@@ -23,7 +23,7 @@ from jointlab.lab.common import (
     run_stats,
     specimen_summary,
 )
-from jointlab.lab.platens import PlatenRun, drive_platens, seat_platens
+from jointlab.lab.platen.platens import PlatenRun, drive_platens, seat_platens
 from jointlab.specimen import MaterialConfig, PackingConfig, Specimen
 
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from jointlab.lab.analysis import peak, poisson_at_strain, secant_at_fraction
-from jointlab.lab.common import (
+from jointlab.lab.platen.analysis import peak, poisson_at_strain, secant_at_fraction
+from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
     Strict,
@@ -22,7 +22,7 @@ from jointlab.lab.common import (
     run_stats,
     specimen_summary,
 )
-from jointlab.lab.platens import LateralGauge, PlatenRun, drive_platens, seat_platens
+from jointlab.lab.platen.platens import LateralGauge, PlatenRun, drive_platens, seat_platens
 from jointlab.specimen import MaterialConfig, PackingConfig, Specimen
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from jointlab.errors import JointlabError
-from jointlab.lab.shear_config import ShearConfig
+from jointlab.lab.shear.config import ShearConfig
 from jointlab.results import plots
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
@@ -41,7 +41,7 @@ def variants(
 
 def _one(cfg: ShearConfig, folder: str, overwrite: bool, base_dir) -> dict:
     """Run in a Dask worker; errors come back as data so one failure loses nothing else."""
-    from jointlab.lab.shear import run_shear
+    from jointlab.lab.shear.run import run_shear
 
     try:
         return {

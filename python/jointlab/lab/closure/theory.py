@@ -21,7 +21,7 @@ L the joint's projected length. Two things make this differ from the set law sig
 Only where the sections tile the joint (phi = 1, e.g. two aligned rows of equal discs) and no
 pair closes a gap does the curve equal the set law. :class:`RigidBlockClosure` evaluates the
 sum for a specimen from the positions and forces at the start of loading; the blocks' own
-deformation is what the closure gauge (:mod:`jointlab.lab.joint_gauge`) removes.
+deformation is what the closure gauge (:mod:`jointlab.lab.closure.joint_gauge`) removes.
 """
 
 from __future__ import annotations

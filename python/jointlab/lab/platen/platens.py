@@ -18,7 +18,7 @@ import numpy as np
 
 from jointlab.engine import World
 from jointlab.errors import JointlabError
-from jointlab.lab.analysis import StopRule
+from jointlab.lab.platen.analysis import StopRule
 
 
 @dataclass

@@ -6,8 +6,8 @@ import warnings
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from jointlab.lab.analysis import PostPeakStop
-from jointlab.lab.platens import PlatenRun
+from jointlab.lab.platen.analysis import PostPeakStop
+from jointlab.lab.platen.platens import PlatenRun
 from jointlab.results import plots
 from jointlab.results.progress import Progress, StageLog
 from jointlab.results.report import write_report

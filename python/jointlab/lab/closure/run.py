@@ -5,22 +5,20 @@ seated, then loaded normally to a target stress and unloaded, for one or more cy
 platens move at a constant velocity; each branch ends once the platen stress passes its level
 (checked every ``sample_every`` steps, so it may overshoot by one sample).
 
-Recorded (history.csv/.parquet, SI, compression and closing positive): ``normal_stress_pa``
-(mean platen force / specimen width), ``joint_normal_stress_pa`` (the vertical force the
-contacts across the joint transmit / its projected length), ``joint_closure_m`` (from the
-discs on both sides: :class:`~jointlab.lab.joint_gauge.JointGauge`), ``platen_displacement_m``
-(how far the platens closed, rock included), ``engine_closure_m`` and
-``engine_max_closure_m`` (mean and largest closure of the contacts across the joint, from
-their forces), ``joint_contacts``,
-``cycle``, ``branch`` (+1 loading, -1 unloading), ``step``. Every closure is measured from
-the seated state. The two stresses agree once the platens are seated (0.1% at 1 MPa in the
-test specimens), but the platen force chatters by some 30 kPa at the start of loading as the
-platen contacts pick up speed; the joint's own stress does not, so it is the one the curve,
-the fits and the figures use.
+Recorded (history.csv/.parquet, SI, compression and closing positive): ``normal_stress_pa`` (mean
+platen force / specimen width), ``joint_normal_stress_pa`` (the vertical force the contacts across
+the joint transmit / its projected length), ``joint_closure_m`` (from the discs on both sides:
+:class:`~jointlab.lab.closure.joint_gauge.JointGauge`), ``platen_displacement_m`` (how far the
+platens closed, rock included), ``engine_closure_m`` and ``engine_max_closure_m`` (mean and largest
+closure of the contacts across the joint, from their forces), ``joint_contacts``, ``cycle``,
+``branch`` (+1 loading, -1 unloading), ``step``. Every closure is measured from the seated state.
+The two stresses agree once the platens are seated (0.1% at 1 MPa in the test specimens), but the
+platen force chatters by some 30 kPa at the start of loading as the platen contacts pick up speed;
+the joint's own stress does not, so it is the one the curve, the fits and the figures use.
 
 The summary compares the first loading branch with the set law (its closure at each stress,
 measured from the seating stress) and with what the specimen's own contacts give for rigid
-blocks (:class:`~jointlab.lab.closure_theory.RigidBlockClosure`), and fits the Barton-Bandis
+blocks (:class:`~jointlab.lab.closure.theory.RigidBlockClosure`), and fits the Barton-Bandis
 hyperbola to it.
 """
 
@@ -32,8 +30,9 @@ from pathlib import Path
 import numpy as np
 from pydantic import Field, model_validator
 
-from jointlab.lab.closure_theory import RigidBlockClosure, calibrate_micro_law, law_closure
-from jointlab.lab.common import (
+from jointlab.lab.closure.joint_gauge import JointGauge, joint_contact_closures, joint_normal_force
+from jointlab.lab.closure.theory import RigidBlockClosure, calibrate_micro_law, law_closure
+from jointlab.lab.platen.common import (
     LoadingConfig,
     Strict,
     crack_summary,
@@ -41,9 +40,8 @@ from jointlab.lab.common import (
     specimen_summary,
     write_history,
 )
-from jointlab.lab.joint_gauge import JointGauge, joint_contact_closures, joint_normal_force
-from jointlab.lab.platens import PlatenRun, drive_platens, seat_platens
-from jointlab.lab.ucs import load_platens_only
+from jointlab.lab.platen.platens import PlatenRun, drive_platens, seat_platens
+from jointlab.lab.platen.ucs import load_platens_only
 from jointlab.results import plots
 from jointlab.results.progress import Progress
 from jointlab.results.report import write_report
@@ -79,7 +77,7 @@ class ClosureLoading(LoadingConfig):
     macroscopic closure curve (the set law), not each contact's: once seated, the contacts'
     own values are fitted so that this joint's rigid-block sum follows the set law from
     COMPARE_FROM of the target stress to it
-    (:func:`~jointlab.lab.closure_theory.calibrate_micro_law`), and the test runs with them.
+    (:func:`~jointlab.lab.closure.theory.calibrate_micro_law`), and the test runs with them.
     The summary gives them (``micro_sj_bb_kini_pa_per_m``, ``micro_sj_bb_vm_m``), to copy into
     ``[joint.law]`` of a shear test on the same specimen.
     """
