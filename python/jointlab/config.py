@@ -1,8 +1,8 @@
 """Reading TOML configs into pydantic models, with errors a user can act on.
 
 Every lab test has one pydantic model; a TOML file maps onto it one to one. Quantities accept
-SI numbers or strings with units (see :mod:`jointlab.units`). Unknown keys are errors, so a
-typo never silently falls back to a default.
+SI numbers or strings with units (see :mod:`jointlab.units`). Every config model derives from
+:class:`StrictModel`: unknown keys are errors, so a typo never silently falls back to a default.
 """
 
 from __future__ import annotations
@@ -11,11 +11,24 @@ import tomllib
 from pathlib import Path
 from typing import TypeVar
 
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from jointlab.errors import JointlabError
 
 M = TypeVar("M", bound=BaseModel)
+
+
+class StrictModel(BaseModel):
+    """The base of every config model: a key the model does not know is an error."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class FrozenModel(StrictModel):
+    """A strict model that cannot be changed once validated: the specimen and joint configs,
+    which a built specimen keeps as the record of what it was built from."""
+
+    model_config = ConfigDict(frozen=True)
 
 
 class ConfigError(JointlabError):

@@ -1,8 +1,8 @@
 """Config models of a bonded-particle specimen: the packing and the rock's micro-parameters.
 
 Every physical field accepts SI floats or strings with units ("0.25 mm", "62 GPa"). Unknown
-keys are errors (``extra="forbid"``) so a misspelt parameter never silently falls back to a
-default. Defaults, with the reasons for each, are listed in docs/specimen.md.
+keys are errors (:class:`~jointlab.config.StrictModel`) so a misspelt parameter never silently
+falls back to a default. Defaults, with the reasons for each, are listed in docs/specimen.md.
 """
 
 from __future__ import annotations
@@ -10,19 +10,16 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
+from jointlab.config import FrozenModel
 from jointlab.units import Angle, Density, Length, Stress
 
-_STRICT = ConfigDict(extra="forbid", frozen=True)
 
-
-class Region(BaseModel):
+class Region(FrozenModel):
     """A horizontal band y_min <= y < y_max whose discs take their own radius range (the
     three layers of the soft gypsum joint study, the two blocks of the improved shear box
     genesis study's non-unified generation)."""
-
-    model_config = _STRICT
 
     name: str
     y_min: Length
@@ -44,15 +41,13 @@ class Region(BaseModel):
         return self
 
 
-class PackingConfig(BaseModel):
+class PackingConfig(FrozenModel):
     """Geometry and genesis of the disc packing.
 
     The rectangle spans [0, width] x [0, height]; the disc of diameter ``diameter`` is centred
     at (diameter / 2, diameter / 2). Porosity is the 2D porosity 1 - sum(pi r^2) / A of the
     container (overlaps, ~1e-4 r at lab stresses, are not subtracted, as in PFC).
     """
-
-    model_config = _STRICT
 
     shape: Literal["rectangle", "disc"] = "rectangle"
     width: Length | None = Field(default=None, gt=0)
@@ -148,7 +143,7 @@ class PackingConfig(BaseModel):
         return float(self.diameter), float(self.diameter)
 
 
-class MaterialConfig(BaseModel):
+class MaterialConfig(FrozenModel):
     """Micro-parameters of the linear parallel bond rock (Potyondy & Cundall 2004; PFC
     ``linearpbond`` with the deformability method for both parts) and the platens.
 
@@ -156,8 +151,6 @@ class MaterialConfig(BaseModel):
     kappa = 2.5, mu = 0.5, sigma_c = tau_c = 157 MPa, lambda = 1), listed with sources in
     docs/specimen.md.
     """
-
-    model_config = _STRICT
 
     emod: Stress = Field(default=62e9, gt=0)
     kratio: float = Field(default=2.5, gt=0)

@@ -26,16 +26,15 @@ import math
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
+from jointlab.config import FrozenModel
 from jointlab.profiles import Profile
 from jointlab.specimen.config import MaterialConfig
 from jointlab.units import Angle, Length, StiffnessPerArea, Stress
 
-_STRICT = ConfigDict(extra="forbid", frozen=True)
 
-
-class SmoothJointConfig(BaseModel):
+class SmoothJointConfig(FrozenModel):
     """Smooth-joint micro-parameters (PFC names; docs/models/smooth_joint.md). The improved
     shear box genesis study's Table 1 (SBG, mortar): sj_kn 11.6 GPa/m, sj_ks 4.5 GPa/m, sj_fric 0.7.
 
@@ -64,8 +63,6 @@ class SmoothJointConfig(BaseModel):
     ``"disc"`` (default for now): PFC's sections, unscaled. docs/models/smooth_joint.md,
     "Sections", says why "joint_length" is not yet the default.
     """
-
-    model_config = _STRICT
 
     sj_kn: StiffnessPerArea | None = Field(default=None, gt=0)
     sj_ks: StiffnessPerArea = Field(ge=0)
@@ -147,7 +144,7 @@ class SmoothJointConfig(BaseModel):
         return p
 
 
-class ProfileConfig(BaseModel):
+class ProfileConfig(FrozenModel):
     """Where the joint's profile comes from. Its length defaults to the specimen width.
 
     - ``planar``: a straight joint, inclined by ``angle`` (deg, counter-clockwise; default 0).
@@ -157,8 +154,6 @@ class ProfileConfig(BaseModel):
     - ``sinusoid``: ``amplitude`` and ``wavelength``.
     - ``file``: a digitised profile (.csv/.txt/.dxf), coordinates in ``unit``.
     """
-
-    model_config = _STRICT
 
     kind: Literal["planar", "sawtooth", "jrc", "sinusoid", "file"] = "planar"
     angle: Angle | None = None
@@ -215,14 +210,12 @@ class ProfileConfig(BaseModel):
 SPECIMEN_ONLY = ("platen_emod", "platen_fric")
 
 
-class BlockSizes(BaseModel):
+class BlockSizes(FrozenModel):
     """Radius range of one block in shear box genesis (the improved shear box genesis study's
     non-unified generation) and, optionally, its own rock micro-parameters (that study's Table 2
     gives each block its own):
     ``material`` holds only the fields that differ from the specimen's ``[material]``; the rest
     are the specimen's."""
-
-    model_config = _STRICT
 
     r_min: Length = Field(gt=0)
     r_max: Length = Field(gt=0)
@@ -249,7 +242,7 @@ class BlockSizes(BaseModel):
         return base.model_copy(update=given)
 
 
-class JointConfig(BaseModel):
+class JointConfig(FrozenModel):
     """One joint across a rectangular specimen and how it is made.
 
     ``method = "shear_box"`` (default, as in the improved shear box genesis study): the two blocks
@@ -259,8 +252,6 @@ class JointConfig(BaseModel):
     ``side_checking`` (default on) makes every contact that ever forms across the joint a smooth
     joint; switch it off only to see why it matters.
     """
-
-    model_config = _STRICT
 
     profile: ProfileConfig = Field(default_factory=ProfileConfig)
     law: SmoothJointConfig

@@ -34,7 +34,6 @@ from jointlab.lab.closure.joint_gauge import JointGauge, joint_contact_closures,
 from jointlab.lab.closure.theory import RigidBlockClosure, calibrate_micro_law, law_closure
 from jointlab.lab.platen.common import (
     LoadingConfig,
-    Strict,
     crack_summary,
     quasi_static_check,
     specimen_summary,
@@ -42,11 +41,11 @@ from jointlab.lab.platen.common import (
 )
 from jointlab.lab.platen.platens import PlatenRun, drive_platens, seat_platens
 from jointlab.lab.platen.ucs import load_platens_only
+from jointlab.lab.specimen_test import SpecimenTest
 from jointlab.results import plots
 from jointlab.results.progress import Progress
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
-from jointlab.specimen import MaterialConfig, PackingConfig
 from jointlab.specimen.joint_config import JointConfig, SmoothJointConfig
 from jointlab.specimen.jointed import JOINT_LAW, JointedSpecimen, build_jointed_specimen
 from jointlab.theory.bandis import fit_hyperbola
@@ -111,12 +110,9 @@ class ClosureLoading(LoadingConfig):
         return self.seating_stress if self.unload_stress is None else self.unload_stress
 
 
-class ClosureConfig(Strict):
-    specimen: PackingConfig
-    material: MaterialConfig
+class ClosureConfig(SpecimenTest):
     joint: JointConfig
     loading: ClosureLoading
-    threads: int = Field(default=1, ge=1, le=256)
 
     @model_validator(mode="after")
     def _calibration(self) -> ClosureConfig:

@@ -23,27 +23,24 @@ from jointlab.lab.platen.analysis import peak
 from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
-    Strict,
     crack_summary,
     progress_callback,
     quasi_static_check,
     specimen_summary,
 )
 from jointlab.lab.platen.platens import PlatenRun, drive_platens
+from jointlab.lab.specimen_test import SpecimenTest
 from jointlab.results import plots
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
-from jointlab.specimen import MaterialConfig, PackingConfig, Specimen, build_specimen
+from jointlab.specimen import Specimen, build_specimen
 from jointlab.units import Stress
 
 
-class BiaxialConfig(Strict):
-    specimen: PackingConfig
-    material: MaterialConfig
+class BiaxialConfig(SpecimenTest):
     confining_stresses: list[Stress] = Field(min_length=1)
     loading: LoadingConfig = Field(default_factory=LoadingConfig)
     stop: StopConfig = Field(default_factory=StopConfig)
-    threads: int = Field(default=1, ge=1, le=256)
 
     @field_validator("confining_stresses")
     @classmethod

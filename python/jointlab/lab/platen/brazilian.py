@@ -15,7 +15,6 @@ from jointlab.lab.platen.analysis import PostPeakStop, peak
 from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
-    Strict,
     crack_summary,
     make_runner,
     progress_callback,
@@ -24,7 +23,8 @@ from jointlab.lab.platen.common import (
     specimen_summary,
 )
 from jointlab.lab.platen.platens import PlatenRun, drive_platens, seat_platens
-from jointlab.specimen import MaterialConfig, PackingConfig, Specimen
+from jointlab.lab.specimen_test import SpecimenTest
+from jointlab.specimen import Specimen
 
 
 class BrazilianStop(StopConfig):
@@ -39,12 +39,9 @@ class BrazilianStop(StopConfig):
     split_zone: float = Field(default=0.5, gt=0, le=1)
 
 
-class BrazilianConfig(Strict):
-    specimen: PackingConfig
-    material: MaterialConfig
+class BrazilianConfig(SpecimenTest):
     loading: LoadingConfig = Field(default_factory=LoadingConfig)
     stop: BrazilianStop = Field(default_factory=BrazilianStop)
-    threads: int = Field(default=1, ge=1, le=256)
 
     @model_validator(mode="after")
     def _disc(self) -> BrazilianConfig:

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import warnings
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
+from jointlab.config import StrictModel
 from jointlab.lab.platen.analysis import PostPeakStop
 from jointlab.lab.platen.platens import PlatenRun
 from jointlab.results import plots
@@ -17,11 +18,7 @@ from jointlab.theory.inertial import QUASI_STATIC_LIMIT, inertial_number
 from jointlab.units import Rate, Stress
 
 
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class LoadingConfig(Strict):
+class LoadingConfig(StrictModel):
     """Platen loading. The default strain rate keeps the inertial number I = rate d
     sqrt(rho / P) near 1e-5 for lab-strength rock (d ~ 1 mm, P ~ 10 MPa): well inside the
     quasi-static range (I < 1e-3) while the test still ends in minutes."""
@@ -33,7 +30,7 @@ class LoadingConfig(Strict):
     max_steps: int = Field(default=20_000_000, ge=1)
 
 
-class StopConfig(Strict):
+class StopConfig(StrictModel):
     """When to stop: the stress has fallen to drop_fraction of its peak (after min_strain),
     or the strain reached max_strain."""
 

@@ -9,11 +9,11 @@ import time
 import numpy as np
 from pydantic import Field
 
+from jointlab.config import StrictModel
 from jointlab.engine import World
 from jointlab.lab.platen.analysis import PostPeakStop, peak
 from jointlab.lab.platen.common import (
     LoadingConfig,
-    Strict,
     crack_summary,
     make_runner,
     progress_callback,
@@ -22,10 +22,11 @@ from jointlab.lab.platen.common import (
     specimen_summary,
 )
 from jointlab.lab.platen.platens import PlatenRun
-from jointlab.specimen import MaterialConfig, PackingConfig, Specimen
+from jointlab.lab.specimen_test import SpecimenTest
+from jointlab.specimen import Specimen
 
 
-class TensionStop(Strict):
+class TensionStop(StrictModel):
     """A tension specimen fails abruptly: stop once the stress has fallen to drop_fraction of
     the peak, or at max_strain."""
 
@@ -37,14 +38,11 @@ class TensionStop(Strict):
         return PostPeakStop(self.drop_fraction, self.max_strain, self.min_strain)
 
 
-class TensionConfig(Strict):
-    specimen: PackingConfig
-    material: MaterialConfig
+class TensionConfig(SpecimenTest):
     loading: LoadingConfig = Field(default_factory=LoadingConfig)
     stop: TensionStop = Field(default_factory=TensionStop)
     # Grip bands: this many largest-particle diameters at each end.
     grip_diameters: float = Field(default=2.0, gt=0)
-    threads: int = Field(default=1, ge=1, le=256)
 
 
 def grip(specimen: Specimen, diameters: float) -> tuple[np.ndarray, np.ndarray, float]:

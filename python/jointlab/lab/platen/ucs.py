@@ -14,7 +14,6 @@ from jointlab.lab.platen.analysis import peak, poisson_at_strain, secant_at_frac
 from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
-    Strict,
     crack_summary,
     make_runner,
     progress_callback,
@@ -23,15 +22,13 @@ from jointlab.lab.platen.common import (
     specimen_summary,
 )
 from jointlab.lab.platen.platens import LateralGauge, PlatenRun, drive_platens, seat_platens
-from jointlab.specimen import MaterialConfig, PackingConfig, Specimen
+from jointlab.lab.specimen_test import SpecimenTest
+from jointlab.specimen import Specimen
 
 
-class UCSConfig(Strict):
-    specimen: PackingConfig
-    material: MaterialConfig
+class UCSConfig(SpecimenTest):
     loading: LoadingConfig = Field(default_factory=LoadingConfig)
     stop: StopConfig = Field(default_factory=StopConfig)
-    threads: int = Field(default=1, ge=1, le=256)
 
 
 def load_platens_only(specimen: Specimen) -> tuple[int, int]:

@@ -10,13 +10,13 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
-from jointlab.specimen.config import MaterialConfig, PackingConfig
+from jointlab.config import StrictModel
+from jointlab.lab.specimen_test import SpecimenTest
+from jointlab.specimen.config import MaterialConfig
 from jointlab.specimen.joint_config import JointConfig
 from jointlab.units import Angle, Length, StiffnessPerArea, Stress, Velocity
-
-_STRICT = ConfigDict(extra="forbid")
 
 # The shear zone of a sliding joint is taken as ten mean particle diameters thick, the usual
 # width of a granular shear band (GDR MiDi 2004): gamma_dot = v / (10 d) in I = gamma_dot d
@@ -26,12 +26,10 @@ SHEAR_BAND_DIAMETERS = 10.0
 REFUSED_INERTIAL_NUMBER = 1e-2
 
 
-class BoxConfig(BaseModel):
+class BoxConfig(StrictModel):
     """Which half moves (the soft gypsum joint study moved the lower part, the improved shear box
     genesis study the upper one) and whether the upper block may tilt (the top platen as two
     independently servo-controlled halves)."""
-
-    model_config = _STRICT
 
     moving: Literal["upper", "lower"] = "lower"
     upper_rotation: bool = False
@@ -40,11 +38,9 @@ class BoxConfig(BaseModel):
     gap: Length | None = Field(default=None, ge=0)
 
 
-class NormalConfig(BaseModel):
+class NormalConfig(StrictModel):
     """The normal boundary condition: CNL at ``stress``, or CNS (``k_cns`` given) with
     sigma_n = stress + k_cns delta_n (eq. 16 of the CNS roughness study)."""
-
-    model_config = _STRICT
 
     stress: Stress = Field(gt=0, description="sigma_n0, compression positive")
     k_cns: StiffnessPerArea | None = Field(default=None, ge=0)
@@ -59,15 +55,13 @@ class NormalConfig(BaseModel):
     max_consolidation_steps: int = Field(default=400_000, ge=1000)
 
 
-class ShearingConfig(BaseModel):
+class ShearingConfig(StrictModel):
     """How far and how fast to shear, and what to record.
 
     The default velocity gives the inertial number ``inertial_number`` at the test's normal
     stress (I = v sqrt(rho / sigma_n) / 10, see SHEAR_BAND_DIAMETERS); the run is warned about
     above 1e-3 and refused above 1e-2 unless ``force``.
     """
-
-    model_config = _STRICT
 
     displacement: Length = Field(gt=0, description="shear displacement at which to stop")
     velocity: Velocity | None = Field(default=None, gt=0)
@@ -86,12 +80,10 @@ class ShearingConfig(BaseModel):
     max_steps: int = Field(default=50_000_000, ge=1)
 
 
-class TheoryConfig(BaseModel):
+class TheoryConfig(StrictModel):
     """What the comparison with Barton (JRC-JCS) and Patton needs. ``jrc`` defaults to the
     profile's for a PHV profile, ``phi_b`` to atan(sj_fric) (the basic friction a planar joint
     of this smooth joint shows), Patton's ``asperity_angle`` to a saw-tooth's angle."""
-
-    model_config = _STRICT
 
     jrc: float | None = Field(default=None, ge=0, le=20)
     jcs: Stress | None = Field(default=None, gt=0)
@@ -99,13 +91,11 @@ class TheoryConfig(BaseModel):
     asperity_angle: Angle | None = Field(default=None, ge=0, lt=math.pi / 2)
 
 
-class ShearConfig(BaseModel):
+class ShearConfig(SpecimenTest):
     """A direct shear test of a jointed specimen."""
 
-    model_config = _STRICT
-
-    threads: int = Field(default=1, ge=1, le=256)
-    specimen: PackingConfig
+    # A shear config may leave the rock out (MaterialConfig's defaults); the other tests must
+    # name theirs.
     material: MaterialConfig = Field(default_factory=MaterialConfig)
     joint: JointConfig
     box: BoxConfig = Field(default_factory=BoxConfig)
