@@ -15,7 +15,7 @@ import numpy as np
 
 from jointlab.specimen.config import MaterialConfig, PackingConfig
 from jointlab.specimen.divider import BLOCKS, Divider
-from jointlab.specimen.genesis import Progress, Specimen, build_specimen
+from jointlab.specimen.genesis import Specimen, build_specimen
 from jointlab.specimen.interface import interface_numbers
 from jointlab.specimen.joint_config import JointConfig
 from jointlab.specimen.joints import (
@@ -26,6 +26,7 @@ from jointlab.specimen.joints import (
     profile_polyline,
     shear_box_divider,
 )
+from jointlab.specimen.steering import Progress
 
 # The joint's law in the world (rock 0 and platen 1 come first).
 JOINT_LAW = "joint"

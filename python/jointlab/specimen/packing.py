@@ -23,6 +23,9 @@ from jointlab.specimen.divider import BLOCKS, Divider
 # fraction of ~0.2 random sequential placement always finds room quickly (it jams at ~0.55).
 START_SCALE = 0.5
 MAX_TRIES = 10_000
+# New contacts of a grown or seated floater overlap by this fraction of its radius, so they
+# carry force.
+FLOATER_OVERLAP = 1e-4
 
 
 @dataclass(frozen=True)

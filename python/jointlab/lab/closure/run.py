@@ -160,23 +160,11 @@ def load_closure(
     js: JointedSpecimen, loading: ClosureLoading, progress: bool | None = None
 ) -> ClosureRun:
     """Seat, then load and unload the jointed specimen `js` for `loading.cycles` cycles."""
-    spec, w, law = js.specimen, js.world, js.config.law
+    spec, w = js.specimen, js.world
     top, bottom = load_platens_only(spec)
     width, height = spec.width, spec.height
     v = loading.platen_velocity(height)
-    seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
-    if js.normalize_sections() != 1.0:
-        # The joint's forces changed by the factor: seat it again on its own sections.
-        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
-    residual = None
-    if loading.calibrate_joint:
-        stresses = np.linspace(COMPARE_FROM, 1.0, CALIBRATION_POINTS) * loading.target_stress
-        start = joint_normal_force(w, js.upper) / js.length
-        args = (w, js.polyline, js.upper, law, js.length, js.section_scale)
-        law, residual = calibrate_micro_law(*args, stresses, start)
-        w.define_law(JOINT_LAW, "smooth_joint", **law.engine_params())
-        # The contacts' forces follow the new law from their closures: seat them again.
-        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    law, residual = _seat(js, loading, top, bottom, v)
     start_stress = joint_normal_force(w, js.upper) / js.length
     gauge = JointGauge(w, js.polyline, js.upper, loading.gauge_band * (spec.r_min + spec.r_max))
     expected = RigidBlockClosure(w, js.polyline, js.upper, law, js.length, js.section_scale)
@@ -239,6 +227,29 @@ def load_closure(
                 return finish()
     merged.stop_reason = f"{loading.cycles} cycle(s) done"
     return finish()
+
+
+def _seat(
+    js: JointedSpecimen, loading: ClosureLoading, top: int, bottom: int, v: float
+) -> tuple[SmoothJointConfig, np.ndarray | None]:
+    """Seat the platens (again after the joint's sections are normalised, and after a
+    calibration of the joint law, which this does if asked); returns the law the test runs
+    with and the calibration's residual (None without one)."""
+    w, law, width = js.world, js.config.law, js.specimen.width
+    seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    if js.normalize_sections() != 1.0:
+        # The joint's forces changed by the factor: seat it again on its own sections.
+        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    residual = None
+    if loading.calibrate_joint:
+        stresses = np.linspace(COMPARE_FROM, 1.0, CALIBRATION_POINTS) * loading.target_stress
+        start = joint_normal_force(w, js.upper) / js.length
+        args = (w, js.polyline, js.upper, law, js.length, js.section_scale)
+        law, residual = calibrate_micro_law(*args, stresses, start)
+        w.define_law(JOINT_LAW, "smooth_joint", **law.engine_params())
+        # The contacts' forces follow the new law from their closures: seat them again.
+        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    return law, residual
 
 
 def _append(merged: PlatenRun, part: PlatenRun) -> None:

@@ -128,6 +128,27 @@ def confine_and_load(
         )
 
 
+def _test_at(
+    run: RunFolder, cfg: BiaxialConfig, base: Specimen, i: int, s3: float, progress: bool | None
+) -> tuple[PlatenRun, dict]:
+    """The test at the i-th confining stress s3, on a copy of the generated specimen: its
+    history goes into history_i; returns the loading stage and the test's row of the summary."""
+    spec = _copy(base)
+    result = confine_and_load(cfg, spec, s3, progress)
+    _, eps_peak, s1 = peak(result.array("axial_strain"), result.array("axial_stress_pa"))
+    with run.history(f"history_{i}") as hist:
+        for k in range(len(result.columns["step"])):
+            hist.append({"confining_stress_pa": s3, **{n: v[k] for n, v in result.columns.items()}})
+    row = {
+        "confining_stress_pa": s3,
+        "peak_axial_stress_pa": s1,
+        "axial_strain_at_peak": eps_peak,
+        **crack_summary(spec),
+        "stop_reason": result.stop_reason,
+    }
+    return result, row
+
+
 def run_biaxial(
     cfg: BiaxialConfig,
     out: str | Path,
@@ -142,28 +163,13 @@ def run_biaxial(
     base = build_specimen(cfg.specimen, cfg.material, threads=cfg.threads)
     peaks, curves, rows = [], {}, []
     for i, s3 in enumerate(cfg.confining_stresses):
-        spec = _copy(base)
-        result = confine_and_load(cfg, spec, s3, progress)
-        _, eps_peak, s1 = peak(result.array("axial_strain"), result.array("axial_stress_pa"))
-        peaks.append(s1)
-        with run.history(f"history_{i}") as hist:
-            for k in range(len(result.columns["step"])):
-                hist.append(
-                    {"confining_stress_pa": s3, **{n: v[k] for n, v in result.columns.items()}}
-                )
+        result, row = _test_at(run, cfg, base, i, s3, progress)
+        peaks.append(row["peak_axial_stress_pa"])
         curves[f"sigma3 = {s3 / 1e6:g} MPa"] = (
             result.array("axial_strain") * 100,
             result.array("axial_stress_pa"),
         )
-        rows.append(
-            {
-                "confining_stress_pa": s3,
-                "peak_axial_stress_pa": s1,
-                "axial_strain_at_peak": eps_peak,
-                **crack_summary(spec),
-                "stop_reason": result.stop_reason,
-            }
-        )
+        rows.append(row)
     summary: dict = {
         "tests": rows,
         **specimen_summary(base),

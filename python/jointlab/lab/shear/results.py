@@ -128,6 +128,30 @@ def summarize(cfg, h: pd.DataFrame, state: dict) -> dict:
 
 
 def figures(run, cfg, h: pd.DataFrame, summary: dict, world, peak_world, polyline) -> list:
+    """The run's figures, as (caption, file) in the report's order: the history's curves,
+    then the force chains at the peak, the crack map and the profile."""
+    figs = _history_figures(run, h, summary)
+    if peak_world is not None:
+        plots.world_force_chains(
+            run.path("force_chains_peak.png"), peak_world, title="contact forces at the peak"
+        )
+        figs.append(("Contact forces at the peak shear stress", "force_chains_peak.png"))
+    plots.crack_map(
+        run.path("crack_map.png"),
+        world.positions,
+        world.radii,
+        world.cracks(),
+        walls=world.wall_segments,
+    )
+    figs.append(("Cracks at the end, coloured by mode", "crack_map.png"))
+    plots.profile(run.path("profile.png"), polyline[:, 0], polyline[:, 1], label="joint")
+    figs.append(("The joint profile", "profile.png"))
+    return figs
+
+
+def _history_figures(run, h: pd.DataFrame, summary: dict) -> list:
+    """The curves against shear displacement: stresses and dilation, cracks, contacts across
+    the joint and the measurement circles."""
     u = h["shear_displacement_m"].to_numpy()
     figs = []
     marks = {}
@@ -196,21 +220,6 @@ def figures(run, cfg, h: pd.DataFrame, summary: dict, world, peak_world, polylin
             ylabel="shear stress in the measurement circles",
         )
         figs.append(("Shear stress in the measurement circles along the joint", "circles.png"))
-    if peak_world is not None:
-        plots.world_force_chains(
-            run.path("force_chains_peak.png"), peak_world, title="contact forces at the peak"
-        )
-        figs.append(("Contact forces at the peak shear stress", "force_chains_peak.png"))
-    plots.crack_map(
-        run.path("crack_map.png"),
-        world.positions,
-        world.radii,
-        world.cracks(),
-        walls=world.wall_segments,
-    )
-    figs.append(("Cracks at the end, coloured by mode", "crack_map.png"))
-    plots.profile(run.path("profile.png"), polyline[:, 0], polyline[:, 1], label="joint")
-    figs.append(("The joint profile", "profile.png"))
     return figs
 
 
