@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from specimens import copy
 
-from jointlab.lab import shear
+from jointlab.lab.shear import run as shear
 
 
 @pytest.fixture(scope="session", autouse=True)
