@@ -14,7 +14,7 @@ from jointlab.commands.lab import TESTS
 from jointlab.errors import JointlabError
 
 # test: (module, config class); the platen and closure tests are the lab commands' own table.
-CONFIGS = {"shear": ("jointlab.lab.shear_config", "ShearConfig")} | {
+CONFIGS = {"shear": ("jointlab.lab.shear.config", "ShearConfig")} | {
     name: (module, cls) for name, (module, cls, _, _) in TESTS.items()
 }
 

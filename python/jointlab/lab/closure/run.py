@@ -5,22 +5,20 @@ seated, then loaded normally to a target stress and unloaded, for one or more cy
 platens move at a constant velocity; each branch ends once the platen stress passes its level
 (checked every ``sample_every`` steps, so it may overshoot by one sample).
 
-Recorded (history.csv/.parquet, SI, compression and closing positive): ``normal_stress_pa``
-(mean platen force / specimen width), ``joint_normal_stress_pa`` (the vertical force the
-contacts across the joint transmit / its projected length), ``joint_closure_m`` (from the
-discs on both sides: :class:`~jointlab.lab.joint_gauge.JointGauge`), ``platen_displacement_m``
-(how far the platens closed, rock included), ``engine_closure_m`` and
-``engine_max_closure_m`` (mean and largest closure of the contacts across the joint, from
-their forces), ``joint_contacts``,
-``cycle``, ``branch`` (+1 loading, -1 unloading), ``step``. Every closure is measured from
-the seated state. The two stresses agree once the platens are seated (0.1% at 1 MPa in the
-test specimens), but the platen force chatters by some 30 kPa at the start of loading as the
-platen contacts pick up speed; the joint's own stress does not, so it is the one the curve,
-the fits and the figures use.
+Recorded (history.csv/.parquet, SI, compression and closing positive): ``normal_stress_pa`` (mean
+platen force / specimen width), ``joint_normal_stress_pa`` (the vertical force the contacts across
+the joint transmit / its projected length), ``joint_closure_m`` (from the discs on both sides:
+:class:`~jointlab.lab.closure.joint_gauge.JointGauge`), ``platen_displacement_m`` (how far the
+platens closed, rock included), ``engine_closure_m`` and ``engine_max_closure_m`` (mean and largest
+closure of the contacts across the joint, from their forces), ``joint_contacts``, ``cycle``,
+``branch`` (+1 loading, -1 unloading), ``step``. Every closure is measured from the seated state.
+The two stresses agree once the platens are seated (0.1% at 1 MPa in the test specimens), but the
+platen force chatters by some 30 kPa at the start of loading as the platen contacts pick up speed;
+the joint's own stress does not, so it is the one the curve, the fits and the figures use.
 
 The summary compares the first loading branch with the set law (its closure at each stress,
 measured from the seating stress) and with what the specimen's own contacts give for rigid
-blocks (:class:`~jointlab.lab.closure_theory.RigidBlockClosure`), and fits the Barton-Bandis
+blocks (:class:`~jointlab.lab.closure.theory.RigidBlockClosure`), and fits the Barton-Bandis
 hyperbola to it.
 """
 
@@ -32,23 +30,22 @@ from pathlib import Path
 import numpy as np
 from pydantic import Field, model_validator
 
-from jointlab.lab.closure_theory import RigidBlockClosure, calibrate_micro_law, law_closure
-from jointlab.lab.common import (
+from jointlab.lab.closure.joint_gauge import JointGauge, joint_contact_closures, joint_normal_force
+from jointlab.lab.closure.theory import RigidBlockClosure, calibrate_micro_law, law_closure
+from jointlab.lab.platen.common import (
     LoadingConfig,
-    Strict,
     crack_summary,
     quasi_static_check,
     specimen_summary,
     write_history,
 )
-from jointlab.lab.joint_gauge import JointGauge, joint_contact_closures, joint_normal_force
-from jointlab.lab.platens import PlatenRun, drive_platens, seat_platens
-from jointlab.lab.ucs import load_platens_only
+from jointlab.lab.platen.platens import PlatenRun, drive_platens, seat_platens
+from jointlab.lab.platen.ucs import load_platens_only
+from jointlab.lab.specimen_test import SpecimenTest
 from jointlab.results import plots
 from jointlab.results.progress import Progress
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
-from jointlab.specimen import MaterialConfig, PackingConfig
 from jointlab.specimen.joint_config import JointConfig, SmoothJointConfig
 from jointlab.specimen.jointed import JOINT_LAW, JointedSpecimen, build_jointed_specimen
 from jointlab.theory.bandis import fit_hyperbola
@@ -79,7 +76,7 @@ class ClosureLoading(LoadingConfig):
     macroscopic closure curve (the set law), not each contact's: once seated, the contacts'
     own values are fitted so that this joint's rigid-block sum follows the set law from
     COMPARE_FROM of the target stress to it
-    (:func:`~jointlab.lab.closure_theory.calibrate_micro_law`), and the test runs with them.
+    (:func:`~jointlab.lab.closure.theory.calibrate_micro_law`), and the test runs with them.
     The summary gives them (``micro_sj_bb_kini_pa_per_m``, ``micro_sj_bb_vm_m``), to copy into
     ``[joint.law]`` of a shear test on the same specimen.
     """
@@ -113,12 +110,9 @@ class ClosureLoading(LoadingConfig):
         return self.seating_stress if self.unload_stress is None else self.unload_stress
 
 
-class ClosureConfig(Strict):
-    specimen: PackingConfig
-    material: MaterialConfig
+class ClosureConfig(SpecimenTest):
     joint: JointConfig
     loading: ClosureLoading
-    threads: int = Field(default=1, ge=1, le=256)
 
     @model_validator(mode="after")
     def _calibration(self) -> ClosureConfig:
@@ -166,23 +160,11 @@ def load_closure(
     js: JointedSpecimen, loading: ClosureLoading, progress: bool | None = None
 ) -> ClosureRun:
     """Seat, then load and unload the jointed specimen `js` for `loading.cycles` cycles."""
-    spec, w, law = js.specimen, js.world, js.config.law
+    spec, w = js.specimen, js.world
     top, bottom = load_platens_only(spec)
     width, height = spec.width, spec.height
     v = loading.platen_velocity(height)
-    seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
-    if js.normalize_sections() != 1.0:
-        # The joint's forces changed by the factor: seat it again on its own sections.
-        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
-    residual = None
-    if loading.calibrate_joint:
-        stresses = np.linspace(COMPARE_FROM, 1.0, CALIBRATION_POINTS) * loading.target_stress
-        start = joint_normal_force(w, js.upper) / js.length
-        args = (w, js.polyline, js.upper, law, js.length, js.section_scale)
-        law, residual = calibrate_micro_law(*args, stresses, start)
-        w.define_law(JOINT_LAW, "smooth_joint", **law.engine_params())
-        # The contacts' forces follow the new law from their closures: seat them again.
-        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    law, residual = _seat(js, loading, top, bottom, v)
     start_stress = joint_normal_force(w, js.upper) / js.length
     gauge = JointGauge(w, js.polyline, js.upper, loading.gauge_band * (spec.r_min + spec.r_max))
     expected = RigidBlockClosure(w, js.polyline, js.upper, law, js.length, js.section_scale)
@@ -245,6 +227,29 @@ def load_closure(
                 return finish()
     merged.stop_reason = f"{loading.cycles} cycle(s) done"
     return finish()
+
+
+def _seat(
+    js: JointedSpecimen, loading: ClosureLoading, top: int, bottom: int, v: float
+) -> tuple[SmoothJointConfig, np.ndarray | None]:
+    """Seat the platens (again after the joint's sections are normalised, and after a
+    calibration of the joint law, which this does if asked); returns the law the test runs
+    with and the calibration's residual (None without one)."""
+    w, law, width = js.world, js.config.law, js.specimen.width
+    seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    if js.normalize_sections() != 1.0:
+        # The joint's forces changed by the factor: seat it again on its own sections.
+        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    residual = None
+    if loading.calibrate_joint:
+        stresses = np.linspace(COMPARE_FROM, 1.0, CALIBRATION_POINTS) * loading.target_stress
+        start = joint_normal_force(w, js.upper) / js.length
+        args = (w, js.polyline, js.upper, law, js.length, js.section_scale)
+        law, residual = calibrate_micro_law(*args, stresses, start)
+        w.define_law(JOINT_LAW, "smooth_joint", **law.engine_params())
+        # The contacts' forces follow the new law from their closures: seat them again.
+        seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
+    return law, residual
 
 
 def _append(merged: PlatenRun, part: PlatenRun) -> None:
