@@ -6,35 +6,32 @@
 //! in a fixed order, so results are bitwise identical for any number of threads.
 //! See `docs/engine.md` for the equations and their sources.
 
-pub mod bonds;
-pub mod checkpoint;
 pub mod contact;
 pub mod cracks;
-pub mod equilibrium;
 pub mod error;
 pub mod forces;
+pub mod geometry;
 pub mod grid;
 pub mod integrate;
 pub mod isa;
 pub mod joints;
-pub mod measure;
-pub mod mobilisation;
-pub mod output;
 pub mod par;
 pub mod particles;
 pub mod servo;
-pub mod step;
 pub mod walls;
 pub mod world;
 
 pub use contact::{ContactState, Law, LAW_KINDS};
 pub use cracks::{Crack, CrackMode};
 pub use error::{Error, Result};
-pub use measure::{JointSum, MeasureOut};
-pub use output::{ContactsView, EnergyReport};
 pub use particles::fix;
 pub use servo::{NormalMode, Servo};
-pub use world::{EnergyTally, Params, TimeStep, World};
+pub use world::checkpoint;
+pub use world::measure::{JointSum, MeasureOut};
+pub use world::output::ContactsView;
+pub use world::params::{Params, TimeStep};
+pub use world::tally::{EnergyReport, EnergyTally};
+pub use world::World;
 
 /// Whether this build runs the parallel passes on threads (the `parallel` feature).
 pub const PARALLEL: bool = cfg!(feature = "parallel");

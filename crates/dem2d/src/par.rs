@@ -125,6 +125,40 @@ where
     (a(), b())
 }
 
+/// A rayon pool owned by one world, rebuilt if the process forked since it was made (a forked
+/// child inherits the pool's memory but not its threads: Dask and multiprocessing fork).
+pub struct Pool {
+    #[cfg(feature = "parallel")]
+    pid: u32,
+    #[cfg(feature = "parallel")]
+    pool: rayon::ThreadPool,
+}
+
+#[cfg(feature = "parallel")]
+impl Pool {
+    /// A pool of `threads` threads, made in this process.
+    pub fn new(threads: usize) -> crate::error::Result<Pool> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| crate::error::Error::invalid("threads", e.to_string()))?;
+        Ok(Pool {
+            pid: std::process::id(),
+            pool,
+        })
+    }
+
+    /// Whether this process made the pool (its threads exist here).
+    pub fn made_here(&self) -> bool {
+        self.pid == std::process::id()
+    }
+
+    /// Run `f` on the pool's threads.
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        self.pool.install(f)
+    }
+}
+
 /// Run `f` on the current rayon pool with its other threads kept awake: each spins, taking any
 /// work the pool has, instead of going to sleep between the step's parallel passes. rayon puts
 /// an idle thread to sleep after a few dozen polls (~30 us here), and waking it takes ~50 us

@@ -1,6 +1,6 @@
 //! Measurements seen from Python: the cross-joint contact sum and the
 //! measurement-circle stresses as dicts. `World`'s methods forward here so that world.rs stays
-//! a list of thin forwards; the physics and sign conventions live in dem2d's measure.rs.
+//! a list of thin forwards; the physics and sign conventions live in dem2d's world/measure.rs.
 
 use dem2d::World;
 use numpy::{IntoPyArray, PyReadonlyArray2};

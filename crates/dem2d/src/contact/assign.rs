@@ -1,6 +1,7 @@
 //! The contact-law assignment rule (like PFC's contact model assignment table): a new contact
 //! gets its law from the two bodies' groups. Joint sides take precedence over this table (the
-//! rebuild in step.rs, joints.rs; docs/engine.md), and bonds are installed apart from it (bonds.rs).
+//! rebuild in world/rebuild.rs, joints.rs; docs/engine.md), and bonds are installed apart from it
+//! (world/bonds.rs).
 
 use serde::{Deserialize, Serialize};
 

@@ -7,13 +7,14 @@
 //! `match`, with no allocation per contact.
 
 pub mod assign;
+pub mod interface;
 pub mod law;
 pub mod store;
 
 use serde::{Deserialize, Serialize};
 
-pub use crate::cracks::CrackMode;
 use crate::error::{Error, Result};
+pub use interface::{ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair};
 pub use law::linear::{LinearLaw, LinearState};
 pub use law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 pub use law::smooth_joint::{SmoothJointLaw, SmoothJointState};
@@ -39,116 +40,6 @@ macro_rules! with_law {
     };
 }
 pub(crate) use with_law;
-
-/// Kinematics of one contact at the current step. Body a is the first particle (or the wall),
-/// body b the second particle. The normal `n` points from a to b.
-#[derive(Clone, Copy, Debug)]
-pub struct Geometry {
-    /// Unit normal from a to b.
-    pub n: [f64; 2],
-    /// Overlap r_a + r_b - d (m); > 0 when touching.
-    pub overlap: f64,
-    /// Velocity of b's material point at the contact relative to a's (m/s).
-    pub dv: [f64; 2],
-    /// Angular velocity of b relative to a (rad/s).
-    pub dw: f64,
-    pub ra: f64,
-    pub rb: f64,
-    /// 1/m_a + 1/m_b with inertial masses (for a wall, 1/m_b): dashpots use m_eff = 1/inv_m_sum.
-    pub inv_m_sum: f64,
-    pub dt: f64,
-}
-
-impl Geometry {
-    /// Tangent t = (-n_y, n_x): the shear direction.
-    #[inline]
-    pub fn t(&self) -> [f64; 2] {
-        [-self.n[1], self.n[0]]
-    }
-}
-
-/// What a law returns: the force on body b (the force on a is its negative) and a pure couple
-/// on b (the couple on a is its negative), plus the energy it dissipated this step.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct LawOutput {
-    pub f: [f64; 2],
-    /// A further force on b (its negative on a) that acts through the two centres, with no lever
-    /// arm; read only for laws whose [`ContactLaw::central_forces`] is true (the geometric smooth
-    /// joint's normal force).
-    pub f_central: [f64; 2],
-    pub couple: f64,
-    /// Energy dissipated by friction (slip) this step (J per metre of thickness).
-    pub friction: f64,
-    /// Energy dissipated by viscous dashpots this step.
-    pub dashpot: f64,
-    /// Elastic energy put into the contact this step by no force's work (the smooth joint's
-    /// mobilised start); an input to the energy books, like the boundary work.
-    pub supplied: f64,
-    /// Set on the step a bond breaks; the force above is already the unbonded one.
-    pub failed: Option<FailureInfo>,
-}
-
-/// How and under which stresses a bond broke (Pa, bond-section averages).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FailureInfo {
-    pub mode: CrackMode,
-    /// Mean normal stress Fn_b / A, compression positive (a tension break has it < 0).
-    pub normal_stress: f64,
-    /// Shear stress |Fs_b| / A.
-    pub shear_stress: f64,
-    /// Bond width 2R (m): the bond is gone once the failure is reported, so it travels here.
-    pub width: f64,
-    /// Elastic energy the bond held when it failed (J per metre), released by the failure.
-    pub energy: f64,
-}
-
-/// Whether a contact sits between two particles or between a particle and a wall. Laws use it
-/// for the deformability method (a wall has no radius of its own: L = r).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Pair {
-    Particles { ra: f64, rb: f64 },
-    Wall { r: f64 },
-}
-
-/// One family of contact laws. Each law lives in its own file under `law/`.
-pub trait ContactLaw {
-    type State;
-    /// The state of a contact that has just been created between these bodies.
-    fn new_state(&self, pair: Pair) -> Self::State;
-    /// Update the state and return the contact force for this step.
-    fn force(&self, g: &Geometry, s: &mut Self::State) -> LawOutput;
-    /// Stiffness this contact adds to each body, for the critical time step: (k_t, k_s) with
-    /// k_t the translational stiffness (N/m, normal plus shear) and k_s the shear stiffness,
-    /// which the caller turns into rotational stiffness k_s r^2 (plus any bond moment term
-    /// the law adds to k_t's rotational partner through [`ContactLaw::rotational_stiffness`]).
-    fn stiffness(&self, s: &Self::State) -> (f64, f64);
-    /// Extra rotational stiffness (N m/rad) from a moment-carrying bond; zero for most laws.
-    fn rotational_stiffness(&self, _s: &Self::State) -> f64 {
-        0.0
-    }
-    /// Whether the contact must be kept while its bodies are apart (bonded contacts).
-    fn persistent(&self, _s: &Self::State) -> bool {
-        false
-    }
-    /// Whether contacts of this law may overlap deeply by design (smooth joints let discs pass
-    /// through each other), so the blow-up guard must not judge them by their overlap.
-    fn allows_overlap(&self) -> bool {
-        false
-    }
-    /// Whether [`LawOutput::f_central`] may be nonzero: the force pass adds it with no lever arm.
-    fn central_forces(&self) -> bool {
-        false
-    }
-    /// Called instead of [`ContactLaw::force`] for a non-persistent contact whose bodies do not
-    /// touch: forget any history (PFC deletes such contacts).
-    fn open(&self, s: &mut Self::State);
-    /// Elastic energy stored in the contact (J per metre).
-    fn strain_energy(&self, s: &Self::State) -> f64;
-    /// Whether the contact is currently carrying load (touching or bonded).
-    fn active(&self, s: &Self::State) -> bool;
-    /// Normal and shear force magnitudes in the contact frame (compression positive), for output.
-    fn normal_shear(&self, s: &Self::State) -> (f64, f64);
-}
 
 /// Every contact law the engine knows, with its parameters.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -263,36 +154,4 @@ impl Law {
     pub fn rotational_stiffness(&self, s: &ContactState) -> f64 {
         with_law!(self, s, |l, st| l.rotational_stiffness(st), 0.0)
     }
-}
-
-/// Read named parameters into a law's fields. `spec` lists (name, slot); unknown names are an
-/// error naming the law and the known names.
-pub(crate) fn read_params(
-    law: &str,
-    params: &[(String, f64)],
-    spec: &mut [(&str, &mut Option<f64>)],
-) -> Result<()> {
-    for (name, value) in params {
-        let slot = spec.iter_mut().find(|(n, _)| n == name);
-        match slot {
-            Some((_, s)) => {
-                if !value.is_finite() {
-                    return Err(Error::invalid(
-                        format!("{law}.{name}"),
-                        format!("{value} is not finite"),
-                    ));
-                }
-                **s = Some(*value);
-            }
-            None => {
-                let known: Vec<&str> = spec.iter().map(|(n, _)| *n).collect();
-                return Err(Error::UnknownParam {
-                    law: law.to_string(),
-                    param: name.clone(),
-                    known: known.join(", "),
-                });
-            }
-        }
-    }
-    Ok(())
 }

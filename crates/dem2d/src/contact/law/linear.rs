@@ -12,7 +12,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{read_params, ContactLaw, Geometry, LawOutput, Pair};
+use crate::contact::interface::{read_params, ContactLaw, Geometry, LawOutput, Pair};
 use crate::error::{Error, Result};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -26,8 +26,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::interface::{
+    read_params, ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair,
+};
 use crate::contact::law::linear::{self, LinearLaw, LinearState};
-use crate::contact::{read_params, ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair};
 use crate::error::{Error, Result};
 
 const LAW: &str = "linear_pbond";

@@ -87,7 +87,7 @@
 //! below mu sigma_n (docs/shear.md, "Known limits"). With the option, a pair in the entry half of
 //! its window keeps at least the joint's mean mobilisation m times its friction limit:
 //!   Fs >= m mu Fn (along sign(m)),  m = sum(Fs) / sum(mu Fn), clipped to [-1, 1],
-//! summed over the law's loaded unbonded contacts at the previous force pass (`mobilisation.rs`;
+//! summed over the law's loaded unbonded contacts at the previous force pass (`world/mobilisation.rs`;
 //! Fs is the force on the side-2 body along the joint's own tangent whichever body is a, so the
 //! sum needs no sign fix). The entry half: the pair's lateral offset (x_b - x_a) . t_j has the
 //! sign of m, i.e. the joint's slip (which Fs resists) carries the pair towards the centre of its
@@ -105,7 +105,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{read_params, ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair};
+use crate::contact::interface::{
+    read_params, ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair,
+};
 use crate::error::{Error, Result};
 
 const LAW: &str = "smooth_joint";

@@ -2,9 +2,9 @@
 //! once, on the contacts that exist when the specimen is ready, and never again on contacts that
 //! form later.
 
+use super::World;
 use crate::contact::{ContactState, Law, Pair};
 use crate::error::{finite, Error, Result};
-use crate::world::World;
 
 impl World {
     /// Bond every particle-particle candidate contact whose law is `law_name` (a

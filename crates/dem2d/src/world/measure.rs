@@ -22,11 +22,11 @@
 
 use std::f64::consts::PI;
 
+use super::World;
 use crate::contact::ContactState;
 use crate::error::{finite, positive, Error, Result};
-use crate::joints::{contact_point, normal_at};
+use crate::geometry::{contact_point, normal_at};
 use crate::par::map_items;
-use crate::world::World;
 
 /// What the active contacts across one joint carry (see [`World::joint_contact_sum`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

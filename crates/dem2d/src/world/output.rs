@@ -1,8 +1,9 @@
 //! Reading results: contact lists with forces and contact points, energies, a state checksum.
 
+use super::tally::EnergyReport;
+use super::World;
 use crate::contact::store::ContactList;
-use crate::joints::contact_point;
-use crate::world::World;
+use crate::geometry::contact_point;
 
 /// Active contacts of one kind, one entry per contact.
 #[derive(Clone, Debug, Default)]
@@ -18,31 +19,6 @@ pub struct ContactsView {
     pub force: Vec<[f64; 2]>,
     /// Contact point (m).
     pub point: Vec<[f64; 2]>,
-}
-
-/// Energy balance terms (J per metre of thickness).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct EnergyReport {
-    pub kinetic: f64,
-    pub strain: f64,
-    pub friction: f64,
-    pub damping: f64,
-    pub dashpot: f64,
-    pub boundary: f64,
-    pub body: f64,
-    pub bond_break: f64,
-    /// Energy put into contacts by no force's work (`EnergyTally::supplied`).
-    pub supplied: f64,
-}
-
-impl EnergyReport {
-    /// kinetic + strain + dissipated - work input: constant when the books balance.
-    pub fn balance(&self) -> f64 {
-        self.kinetic + self.strain + self.friction + self.damping + self.dashpot + self.bond_break
-            - self.boundary
-            - self.body
-            - self.supplied
-    }
 }
 
 impl World {

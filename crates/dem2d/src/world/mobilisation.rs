@@ -8,8 +8,8 @@
 //! side-2 body along the joint's tangent whichever body is a (swapping a and b flips n_j, t_j
 //! and the force on b), so contacts add up with no sign fix.
 
+use super::World;
 use crate::contact::{ContactState, Law};
-use crate::world::World;
 
 impl World {
     /// Set each mobilised smooth-joint law's `mob` from the last force pass; nothing to do (one

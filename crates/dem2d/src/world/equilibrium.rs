@@ -2,8 +2,8 @@
 //! until it is met, and per-disc contact counts. The genesis settles hundreds of times; each
 //! look from Python used to build every contact's arrays, so the checks live here.
 
+use super::World;
 use crate::error::{Error, Result};
-use crate::world::World;
 
 impl World {
     /// Mean unbalanced force over the discs / mean normal force over the active contacts, wall

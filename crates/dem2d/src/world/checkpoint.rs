@@ -6,8 +6,8 @@ use std::fs::{self, File};
 use std::io::Write;
 use std::path::Path;
 
+use super::World;
 use crate::error::{Error, Result};
-use crate::world::World;
 
 const MAGIC: &[u8; 8] = b"DEM2DCKP";
 /// Bump whenever the serialized layout of [`World`] changes.
@@ -82,5 +82,63 @@ impl World {
         let path = path.as_ref();
         let bytes = fs::read(path).map_err(|e| ckpt_err(path, e))?;
         Self::decode(&bytes, path)
+    }
+
+    /// index points at something that exists.
+    pub(crate) fn check_consistency(&self) -> Result<()> {
+        let p = &self.particles;
+        let n = p.len();
+        let lens = [
+            p.y.len(),
+            p.vx.len(),
+            p.vy.len(),
+            p.w.len(),
+            p.theta.len(),
+            p.r.len(),
+            p.m.len(),
+            p.inertia.len(),
+            p.inv_m.len(),
+            p.inv_i.len(),
+            p.fx.len(),
+            p.fy.len(),
+            p.moment.len(),
+            p.ax.len(),
+            p.ay.len(),
+            p.am.len(),
+            p.group.len(),
+            p.flags.len(),
+            p.fixity.len(),
+            p.x_ref.len(),
+            p.y_ref.len(),
+        ];
+        if lens.iter().any(|&l| l != n) {
+            return Err(Error::invalid("particles", "arrays of different lengths"));
+        }
+        if self.laws.len() != self.law_names.len() || self.wall_ref.len() != self.walls.len() {
+            return Err(Error::invalid(
+                "world",
+                "law or wall tables of different lengths",
+            ));
+        }
+        self.joints.check(n, &self.laws)?;
+        for (list, bound_a) in [(&self.pp, n), (&self.pw, self.walls.len())] {
+            let m = list.ids.len();
+            if list.law.len() != m || list.state.len() != m || list.out.len() != m {
+                return Err(Error::invalid("contacts", "arrays of different lengths"));
+            }
+            for (c, id) in list.ids.iter().enumerate() {
+                if id[0] as usize >= bound_a
+                    || id[1] as usize >= n
+                    || list.law[c] as usize >= self.laws.len()
+                    || !self.laws[list.law[c] as usize].owns(&list.state[c])
+                {
+                    return Err(Error::invalid(
+                        "contacts",
+                        format!("contact {c} refers to a missing body or law"),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 }
