@@ -44,6 +44,10 @@ pub enum Error {
         detail: String,
         cause: String,
     },
+    /// An input refused with a message of its own: the wording these checks had when the
+    /// bindings made them, which callers match on.
+    #[error("{0}")]
+    Input(String),
     /// Checkpoint reading or writing failed.
     #[error("checkpoint {path}: {reason}")]
     Checkpoint { path: String, reason: String },

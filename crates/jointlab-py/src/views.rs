@@ -6,7 +6,7 @@ use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{pairs_array, points, vec1};
+use crate::arrays::pairs_array;
 use crate::errors::invalid;
 
 /// Active particle-particle (or particle-wall) contacts as columns.
@@ -73,40 +73,4 @@ pub fn wall_segments<'py>(py: Python<'py>, w: &World) -> Bound<'py, numpy::PyArr
     flat.into_pyarray(py)
         .reshape([w.walls.len(), 2, 2])
         .expect("4 values per wall")
-}
-
-/// Angular velocities from Python, one finite value per disc.
-pub fn checked_angular_velocities(
-    w: &numpy::PyReadonlyArray1<'_, f64>,
-    n: usize,
-) -> PyResult<Vec<f64>> {
-    let w = vec1(w);
-    if w.len() != n {
-        return Err(invalid(format!(
-            "length mismatch: angular velocities has {} entries, expected {n}",
-            w.len()
-        )));
-    }
-    if let Some(i) = w.iter().position(|v| !v.is_finite()) {
-        return Err(invalid(format!("angular_velocities[{i}] is not finite")));
-    }
-    Ok(w)
-}
-
-/// Velocities from Python, shape (n, 2), every value finite.
-pub fn checked_velocities(
-    v: &numpy::PyReadonlyArray2<'_, f64>,
-    n: usize,
-) -> PyResult<(Vec<f64>, Vec<f64>)> {
-    let (vx, vy) = points("velocities", v)?;
-    if vx.len() != n {
-        return Err(invalid(format!(
-            "length mismatch: velocities has {} rows, expected {n}",
-            vx.len()
-        )));
-    }
-    if let Some(i) = (0..n).find(|&i| !(vx[i].is_finite() && vy[i].is_finite())) {
-        return Err(invalid(format!("velocities[{i}] is not finite")));
-    }
-    Ok((vx, vy))
 }

@@ -16,18 +16,6 @@ pub struct PyWorld {
     inner: World,
 }
 
-impl PyWorld {
-    fn check_index(&self, i: usize) -> PyResult<()> {
-        let n = self.inner.particles.len();
-        if i >= n {
-            return Err(invalid(format!(
-                "particle index {i} out of range (there are {n})"
-            )));
-        }
-        Ok(())
-    }
-}
-
 #[pymethods]
 impl PyWorld {
     /// Build a world from disc centres (N, 2) in m, radii (N,) in m and density in kg/m^3
@@ -198,18 +186,13 @@ impl PyWorld {
     }
 
     fn set_servo_target(&mut self, servo: usize, target_stress: f64) -> PyResult<()> {
-        if !(target_stress.is_finite() && target_stress >= 0.0) {
-            return Err(invalid(format!(
-                "target_stress = {target_stress} must be a finite number >= 0"
-            )));
-        }
-        self.inner.servo_mut(servo).map_err(to_py)?.target0 = target_stress;
-        Ok(())
+        self.inner
+            .set_servo_target(servo, target_stress)
+            .map_err(to_py)
     }
 
     fn set_servo_enabled(&mut self, servo: usize, enabled: bool) -> PyResult<()> {
-        self.inner.servo_mut(servo).map_err(to_py)?.enabled = enabled;
-        Ok(())
+        self.inner.set_servo_enabled(servo, enabled).map_err(to_py)
     }
 
     /// Remove a servo (the later ones' indices move down by one); its walls keep their last
@@ -220,11 +203,7 @@ impl PyWorld {
 
     /// Make the walls' current position the reference of delta_n (e.g. when shearing starts).
     fn reset_servo_reference(&mut self, servo: usize) -> PyResult<()> {
-        self.inner
-            .servo_mut(servo)
-            .map_err(to_py)?
-            .reset_reference();
-        Ok(())
+        self.inner.reset_servo_reference(servo).map_err(to_py)
     }
 
     /// Run `steps` time steps with the GIL released.
@@ -386,9 +365,8 @@ impl PyWorld {
     }
 
     fn set_velocities(&mut self, velocities: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
-        let (vx, vy) = views::checked_velocities(&velocities, self.inner.particles.len())?;
-        (self.inner.particles.vx, self.inner.particles.vy) = (vx, vy);
-        Ok(())
+        let (vx, vy) = points("velocities", &velocities)?;
+        self.inner.set_velocities(vx, vy).map_err(to_py)
     }
 
     /// Move every disc to the given (N, 2) centres (m); contacts keep their state.
@@ -403,38 +381,23 @@ impl PyWorld {
     }
 
     fn set_angular_velocities(&mut self, w: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
-        self.inner.particles.w = views::checked_angular_velocities(&w, self.inner.particles.len())?;
-        Ok(())
+        self.inner.set_angular_velocities(vec1(&w)).map_err(to_py)
     }
 
     /// Fix or free degrees of freedom of the given discs. A fixed degree keeps its current
     /// velocity whatever the forces.
     #[pyo3(signature = (indices, x=true, y=true, rotation=true))]
     fn fix(&mut self, indices: Vec<usize>, x: bool, y: bool, rotation: bool) -> PyResult<()> {
-        for &i in &indices {
-            self.check_index(i)?;
-        }
         let bits = ((x as u8) * fix::X) | ((y as u8) * fix::Y) | ((rotation as u8) * fix::ROT);
-        for i in indices {
-            self.inner.particles.fixity[i] = bits;
-        }
-        Ok(())
+        self.inner.fix(&indices, bits).map_err(to_py)
     }
 
     /// Set a constant applied force (N/m) and moment on disc `index`.
     #[pyo3(signature = (index, force, moment=0.0))]
     fn set_applied_load(&mut self, index: usize, force: (f64, f64), moment: f64) -> PyResult<()> {
-        self.check_index(index)?;
-        if !(force.0.is_finite() && force.1.is_finite() && moment.is_finite()) {
-            return Err(invalid(format!(
-                "applied load on particle {index} is not finite"
-            )));
-        }
-        let p = &mut self.inner.particles;
-        p.ax[index] = force.0;
-        p.ay[index] = force.1;
-        p.am[index] = moment;
-        Ok(())
+        self.inner
+            .set_applied_load(index, [force.0, force.1], moment)
+            .map_err(to_py)
     }
 
     /// Wall end points, shape (W, 2, 2): [wall, end, xy].

@@ -2,6 +2,7 @@
 
 use super::World;
 use crate::error::{positive, Error, Result};
+use crate::particles::fix;
 
 impl World {
     /// Add discs; returns the index of the first one. Densities in kg/m^3.
@@ -72,6 +73,88 @@ impl World {
         self.particles.x.copy_from_slice(x);
         self.particles.y.copy_from_slice(y);
         self.dirty = true;
+        Ok(())
+    }
+
+    /// An error unless `i` is a particle's index.
+    pub fn check_particle(&self, i: usize) -> Result<()> {
+        let count = self.particles.len();
+        if i >= count {
+            return Err(Error::Index {
+                what: "particle",
+                index: i,
+                count,
+            });
+        }
+        Ok(())
+    }
+
+    /// Set every disc's velocity (m/s), one finite value per disc and component.
+    pub fn set_velocities(&mut self, vx: Vec<f64>, vy: Vec<f64>) -> Result<()> {
+        let n = self.particles.len();
+        if vx.len() != n || vy.len() != n {
+            return Err(Error::Input(format!(
+                "length mismatch: velocities has {} rows, expected {n}",
+                vx.len()
+            )));
+        }
+        if let Some(i) = (0..n).find(|&i| !(vx[i].is_finite() && vy[i].is_finite())) {
+            return Err(Error::Input(format!("velocities[{i}] is not finite")));
+        }
+        (self.particles.vx, self.particles.vy) = (vx, vy);
+        Ok(())
+    }
+
+    /// Set every disc's angular velocity (rad/s), one finite value per disc.
+    pub fn set_angular_velocities(&mut self, w: Vec<f64>) -> Result<()> {
+        let n = self.particles.len();
+        if w.len() != n {
+            return Err(Error::Length {
+                field: "angular velocities".into(),
+                got: w.len(),
+                expected: n,
+            });
+        }
+        if let Some(i) = w.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Input(format!(
+                "angular_velocities[{i}] is not finite"
+            )));
+        }
+        self.particles.w = w;
+        Ok(())
+    }
+
+    /// Fix the degrees of freedom in `bits` (see [`fix`]) of the given discs and free the
+    /// others; nothing changes if any index is out of range. A fixed degree keeps its current
+    /// velocity whatever the forces.
+    pub fn fix(&mut self, indices: &[usize], bits: u8) -> Result<()> {
+        if bits & !(fix::X | fix::Y | fix::ROT) != 0 {
+            return Err(Error::invalid(
+                "fixity",
+                format!("{bits:#x} has unknown bits"),
+            ));
+        }
+        for &i in indices {
+            self.check_particle(i)?;
+        }
+        for &i in indices {
+            self.particles.fixity[i] = bits;
+        }
+        Ok(())
+    }
+
+    /// Set a constant applied force (N/m) and moment (N m/m) on disc `i`.
+    pub fn set_applied_load(&mut self, i: usize, force: [f64; 2], moment: f64) -> Result<()> {
+        self.check_particle(i)?;
+        if !(force[0].is_finite() && force[1].is_finite() && moment.is_finite()) {
+            return Err(Error::Input(format!(
+                "applied load on particle {i} is not finite"
+            )));
+        }
+        let p = &mut self.particles;
+        p.ax[i] = force[0];
+        p.ay[i] = force[1];
+        p.am[i] = moment;
         Ok(())
     }
 }

@@ -143,4 +143,27 @@ impl World {
             count,
         })
     }
+
+    /// Set servo `i`'s target stress (Pa, compression positive, finite and >= 0).
+    pub fn set_servo_target(&mut self, i: usize, target_stress: f64) -> Result<()> {
+        if !(target_stress.is_finite() && target_stress >= 0.0) {
+            return Err(Error::Input(format!(
+                "target_stress = {target_stress} must be a finite number >= 0"
+            )));
+        }
+        self.servo_mut(i)?.target0 = target_stress;
+        Ok(())
+    }
+
+    /// Switch servo `i` on or off; off, it leaves its walls' velocity as it is.
+    pub fn set_servo_enabled(&mut self, i: usize, enabled: bool) -> Result<()> {
+        self.servo_mut(i)?.enabled = enabled;
+        Ok(())
+    }
+
+    /// Make servo `i`'s walls' current position the reference of its delta_n.
+    pub fn reset_servo_reference(&mut self, i: usize) -> Result<()> {
+        self.servo_mut(i)?.reset_reference();
+        Ok(())
+    }
 }
