@@ -35,7 +35,7 @@ fn bad_particles() {
     assert!(msg(w.add_particles(&[0.0], &[0.0], &[1.0], &[0.0], &[0])).contains("density[0]"));
     let m = msg(w.add_particles(&[0.0, 1.0], &[0.0], &[1.0, 1.0], &[1.0, 1.0], &[0, 0]));
     assert!(m.contains("y has 1 entries, expected 2"), "{m}");
-    assert_eq!(w.particles.len(), 0, "a rejected batch must add nothing");
+    assert_eq!(w.particles().len(), 0, "a rejected batch must add nothing");
 }
 
 #[test]
@@ -93,7 +93,7 @@ fn blow_up_guard_trips() {
         .unwrap();
     w.add_wall([-1.0, 0.0], [1.0, 0.0], [0.0, 0.0], "soft", 0)
         .unwrap();
-    w.particles.vy[0] = -1.0;
+    w.particles_mut().vy[0] = -1.0;
     let m = msg(w.cycle(1000));
     assert!(
         m.contains("unstable") && m.contains("overlaps wall 0"),
@@ -121,7 +121,7 @@ fn resting_disc(dt: Option<f64>, vx: f64) -> World {
         .unwrap();
     w.add_wall([-1.0, 0.0], [1.0, 0.0], [0.0, 0.0], "l", 0)
         .unwrap();
-    w.particles.vx[0] = vx;
+    w.particles_mut().vx[0] = vx;
     w
 }
 
@@ -136,7 +136,7 @@ fn energy_guard_catches_an_unstable_tangential_mode() {
     let mut w = resting_disc(Some((m / 1e6f64).sqrt()), 1e-12);
     let msg = msg(w.cycle(10_000));
     assert!(msg.contains("energy grew"), "{msg}");
-    assert!(w.particles.vx[0].is_finite());
+    assert!(w.particles().vx[0].is_finite());
 }
 
 /// The same disc with the automatic (stable) step, set rolling along the wall: the energy

@@ -8,14 +8,14 @@ use dem2d::World;
 /// passes really split the work.
 fn world(threads: usize) -> World {
     let mut w = packing_world(60, 60, 42, params(|p| p.gravity = [0.0, -9.81]), 0.5);
-    w.walls[2].velocity = [0.0, -0.02];
+    w.set_wall_velocity(2, [0.0, -0.02]).unwrap();
     w.set_threads(threads).unwrap();
     w
 }
 
 fn fingerprint(w: &World) -> (u64, Vec<u64>, Vec<u64>) {
     let walls = w
-        .walls
+        .walls()
         .iter()
         .flat_map(|x| [x.force[0].to_bits(), x.force[1].to_bits()])
         .collect();
@@ -42,11 +42,11 @@ fn one_and_two_threads_are_bitwise_identical() {
         assert_eq!(fingerprint(&a), fingerprint(&c));
     }
     assert!(
-        a.pp.len() > dem2d::par::CHUNK,
+        a.pp().len() > dem2d::par::CHUNK,
         "too few contacts to exercise the parallel pass"
     );
     assert!(
-        a.rebuilds > 1,
+        a.rebuilds() > 1,
         "the run should cross neighbour-list rebuilds"
     );
 }
@@ -76,8 +76,8 @@ fn checkpoint_restore_continue_matches_straight_run() {
     resumed.set_threads(2).unwrap();
     resumed.cycle(350).unwrap();
     assert_eq!(fingerprint(&straight), fingerprint(&resumed));
-    assert_eq!(straight.step, resumed.step);
-    assert_eq!(straight.time.to_bits(), resumed.time.to_bits());
+    assert_eq!(straight.step(), resumed.step());
+    assert_eq!(straight.time().to_bits(), resumed.time().to_bits());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -102,11 +102,11 @@ fn corrupt_checkpoints_are_errors() {
 fn resultants_do_not_depend_on_how_the_steps_are_split() {
     let make = || {
         let mut w = packing_world(24, 24, 7, params(|_| {}), 0.5);
-        w.walls[2].velocity = [0.0, -0.02];
+        w.set_wall_velocity(2, [0.0, -0.02]).unwrap();
         w
     };
     let resultants = |w: &World| -> Vec<u64> {
-        let p = &w.particles;
+        let p = &w.particles();
         [&p.fx, &p.fy, &p.moment]
             .iter()
             .flat_map(|v| v.iter().map(|x| x.to_bits()))
@@ -119,12 +119,12 @@ fn resultants_do_not_depend_on_how_the_steps_are_split() {
     }
     assert_eq!(a.state_checksum(), b.state_checksum());
     assert_eq!(resultants(&a), resultants(&b));
-    assert!(a.particles.fx.iter().any(|&f| f != 0.0));
+    assert!(a.particles().fx.iter().any(|&f| f != 0.0));
     // The top wall driven into the packing far too fast: the overlap guard trips.
     for w in [&mut a, &mut b] {
-        w.walls[2].velocity = [0.0, -200.0];
+        w.set_wall_velocity(2, [0.0, -200.0]).unwrap();
     }
-    let ta = a.time;
+    let ta = a.time();
     assert!(a.cycle(10_000).is_err());
     let mut failed = false;
     for _ in 0..10_000 {
@@ -133,7 +133,7 @@ fn resultants_do_not_depend_on_how_the_steps_are_split() {
             break;
         }
     }
-    assert!(failed && a.time > ta);
-    assert_eq!(a.time.to_bits(), b.time.to_bits());
+    assert!(failed && a.time() > ta);
+    assert_eq!(a.time().to_bits(), b.time().to_bits());
     assert_eq!(resultants(&a), resultants(&b));
 }

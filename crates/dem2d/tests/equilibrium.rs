@@ -10,11 +10,11 @@ fn cycle_until_reaches_ratio_and_counts_contacts() {
     let run = |threads: usize| {
         let mut w = packing_world(12, 12, 3, params(|p| p.density_scaling = true), 0.0);
         w.set_threads(threads).unwrap();
-        let r: Vec<f64> = w.particles.r.iter().map(|r| r * 1.2).collect();
+        let r: Vec<f64> = w.particles().r.iter().map(|r| r * 1.2).collect();
         w.set_radii(&r).unwrap();
         // dt = 1 under density scaling: the jostling velocities would fly discs apart.
-        w.particles.vx.fill(0.0);
-        w.particles.vy.fill(0.0);
+        w.particles_mut().vx.fill(0.0);
+        w.particles_mut().vy.fill(0.0);
         let (steps, q) = w.cycle_until(200_000, 1e-3, 100, 300).unwrap();
         (w, steps, q)
     };
@@ -53,19 +53,19 @@ fn cycle_until_stops_at_max_steps_and_rejects_bad_input() {
 #[test]
 fn damping_and_density_scaling_setters() {
     let mut w = packing_world(4, 4, 7, params(|_| {}), 0.5);
-    let m0 = w.particles.inv_m.clone();
+    let m0 = w.particles().inv_m.clone();
     w.set_local_damping(0.2).unwrap();
-    assert_eq!(w.params.local_damping, 0.2);
+    assert_eq!(w.params().local_damping, 0.2);
     assert!(w.set_local_damping(1.0).is_err());
-    assert_eq!(w.params.local_damping, 0.2);
+    assert_eq!(w.params().local_damping, 0.2);
     w.set_density_scaling(true).unwrap();
     w.cycle(10).unwrap();
-    assert_eq!(w.dt, 1.0);
-    assert_ne!(w.particles.inv_m, m0);
+    assert_eq!(w.dt(), 1.0);
+    assert_ne!(w.particles().inv_m, m0);
     w.set_density_scaling(false).unwrap();
-    assert_eq!(w.particles.inv_m, m0);
+    assert_eq!(w.particles().inv_m, m0);
     w.cycle(10).unwrap();
-    assert!(w.dt < 1e-3);
+    assert!(w.dt() < 1e-3);
 }
 
 /// Moving discs (genesis seats floaters in their holes): contacts follow the new centres at the
@@ -74,19 +74,19 @@ fn damping_and_density_scaling_setters() {
 fn set_positions_moves_discs_and_rejects_bad_input() {
     let mut w = packing_world(4, 4, 7, params(|p| p.density_scaling = true), 0.0);
     w.cycle(1).unwrap();
-    let (x0, y0) = (w.particles.x.clone(), w.particles.y.clone());
-    let r0 = w.particles.r[0];
+    let (x0, y0) = (w.particles().x.clone(), w.particles().y.clone());
+    let r0 = w.particles().r[0];
     // Disc 0 onto disc 1's centre line, overlapping it by 10% of the smaller radius.
     let (dx, dy) = (x0[1] - x0[0], y0[1] - y0[0]);
     let d = dx.hypot(dy);
-    let gap = d - r0 - w.particles.r[1];
-    let shift = gap + 0.1 * r0.min(w.particles.r[1]);
+    let gap = d - r0 - w.particles().r[1];
+    let shift = gap + 0.1 * r0.min(w.particles().r[1]);
     let mut x = x0.clone();
     let mut y = y0.clone();
     x[0] += dx / d * shift;
     y[0] += dy / d * shift;
     w.set_positions(&x, &y).unwrap();
-    assert_eq!((w.particles.x[0], w.particles.y[0]), (x[0], y[0]));
+    assert_eq!((w.particles().x[0], w.particles().y[0]), (x[0], y[0]));
     w.cycle(1).unwrap();
     let c = w.particle_contacts();
     let pair = |k: usize| (c.a[k].min(c.b[k]), c.a[k].max(c.b[k]));
@@ -95,7 +95,7 @@ fn set_positions_moves_discs_and_rejects_bad_input() {
     assert!(w.set_positions(&short, &y).is_err());
     let mut bad = x.clone();
     bad[3] = f64::NAN;
-    let before = w.particles.x.clone();
+    let before = w.particles().x.clone();
     assert!(w.set_positions(&bad, &y).is_err());
-    assert_eq!(w.particles.x, before);
+    assert_eq!(w.particles().x, before);
 }

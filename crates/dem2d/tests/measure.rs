@@ -77,7 +77,7 @@ fn lattice() -> Lattice {
     ]
     .map(|r| r.unwrap());
     for i in 0..n {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     w.cycle(1).unwrap();
     Lattice { w, px, py, walls }
@@ -88,11 +88,11 @@ fn one_particle_circle_gives_the_particle_stress_walls_included() {
     let l = lattice();
     let w = &l.w;
     // The walls carry 21 contacts each: the known load.
-    let fx = w.walls[l.walls[1]].force[0];
-    let fy = w.walls[l.walls[3]].force[1];
+    let fx = w.walls()[l.walls[1]].force[0];
+    let fy = w.walls()[l.walls[3]].force[1];
     assert!(rel(fx, 21.0 * KN * DX) < 1e-9, "{fx}");
     assert!(rel(fy, 21.0 * KN * DY) < 1e-9, "{fy}");
-    assert!(rel(-w.walls[l.walls[0]].force[0], fx) < 1e-12);
+    assert!(rel(-w.walls()[l.walls[0]].force[0], fx) < 1e-12);
     let (sxx_wall, syy_wall) = (fx / (21.0 * l.py), fy / (21.0 * l.px));
     assert!(rel(sxx_wall, KN * DX / l.py) < 1e-9);
     // A circle of radius r - dx around a disc lies inside that disc and just touches the discs
@@ -132,8 +132,8 @@ fn one_particle_circle_gives_the_particle_stress_walls_included() {
 fn large_circle_matches_the_wall_stress() {
     let l = lattice();
     let w = &l.w;
-    let fx = w.walls[l.walls[1]].force[0];
-    let fy = w.walls[l.walls[3]].force[1];
+    let fx = w.walls()[l.walls[1]].force[0];
+    let fy = w.walls()[l.walls[3]].force[1];
     let (sxx_wall, syy_wall) = (fx / (21.0 * l.py), fy / (21.0 * l.px));
     let m = w.measure_stress(&[[0.0, 0.0]], 16.0 * R).unwrap()[0];
     assert_eq!(m.count, 197);
@@ -292,10 +292,10 @@ fn pressed_pair_across_an_inclined_joint() {
             .unwrap();
         assert_eq!(w.joint_sides()[iu], 1);
         assert_eq!(w.joint_sides()[il], 0);
-        w.particles.fixity[il] = fix::X | fix::Y | fix::ROT;
-        w.particles.fixity[iu] = fix::ROT;
-        w.particles.ax[iu] = load[0];
-        w.particles.ay[iu] = load[1];
+        w.particles_mut().fixity[il] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[iu] = fix::ROT;
+        w.particles_mut().ax[iu] = load[0];
+        w.particles_mut().ay[iu] = load[1];
         w.cycle(4000).unwrap();
         let sum = w.joint_contact_sum(j).unwrap();
         let tol = 1e-9 * f;
@@ -315,7 +315,7 @@ fn pressed_pair_across_an_inclined_joint() {
         // 1 - n = 2 RJ^2 / (3 RJ)^2): the two particles' sums add up to (x_a - x_b) (x) F_b,
         // so sigma = d sym(n_ab (x) F) / (pi (3 RJ)^2), with n_ab from lower to upper and F
         // the force on the upper disc; sxy > 0 goes with a positive shear sum.
-        let p = &w.particles;
+        let p = &w.particles();
         let (dx, dy) = (p.x[iu] - p.x[il], p.y[iu] - p.y[il]);
         let m = w.measure_stress(&[[0.0, 0.0]], 3.0 * RJ).unwrap()[0];
         let area = PI * 9.0 * RJ * RJ;
@@ -340,15 +340,15 @@ fn open_smooth_joint_is_not_counted() {
     let mut w = joint_world(&[0.0, 0.0], &[-RJ, RJ - 1e-4]);
     let j = w.add_joint(&[[-1.0, 0.0], [1.0, 0.0]], "joint").unwrap();
     for i in 0..2 {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     let joint = w.law_index("joint").unwrap();
     w.cycle(1).unwrap();
-    assert_eq!((w.pp.len(), w.pp.law[0]), (1, joint));
+    assert_eq!((w.pp().len(), w.pp().law[0]), (1, joint));
     assert_eq!(w.joint_contact_sum(j).unwrap(), dem2d::JointSum::default());
     // Close by 1e-9 m a step for 10 steps: delta = 1e-8 m, Fn = kn A delta = 2 N/m, upwards on
     // the upper disc (particle 1, side 2).
-    w.particles.vy[1] = -1e-9 / w.dt;
+    w.particles_mut().vy[1] = -1e-9 / w.dt();
     w.cycle(10).unwrap();
     let sum = w.joint_contact_sum(j).unwrap();
     assert_eq!((sum.contacts, sum.smooth, sum.other), (1, 1, 0));
@@ -357,9 +357,9 @@ fn open_smooth_joint_is_not_counted() {
         "{sum:?}"
     );
     // Open again by twice that: still overlapping by ~1e-4 m, in the list, open.
-    w.particles.vy[1] = 1e-9 / w.dt;
+    w.particles_mut().vy[1] = 1e-9 / w.dt();
     w.cycle(20).unwrap();
-    assert_eq!((w.pp.len(), w.pp.law[0]), (1, joint));
+    assert_eq!((w.pp().len(), w.pp().law[0]), (1, joint));
     assert_eq!(w.joint_contact_sum(j).unwrap(), dem2d::JointSum::default());
 }
 
@@ -379,7 +379,7 @@ fn rock_contact_across_counts_as_other_with_checking_off() {
         w.set_joint_side_checking(checking);
         let j = w.add_joint(&[[-1.0, 0.0], [1.0, 0.0]], "joint").unwrap();
         for i in 0..2 {
-            w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+            w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
         }
         w.cycle(1).unwrap();
         let sum = w.joint_contact_sum(j).unwrap();
@@ -387,7 +387,7 @@ fn rock_contact_across_counts_as_other_with_checking_off() {
             assert_eq!(sum, dem2d::JointSum::default());
             continue;
         }
-        let p = &w.particles;
+        let p = &w.particles();
         let dist = (p.x[1] - p.x[0]).hypot(p.y[1] - p.y[0]);
         let fn_ = 1e8 * (2.0 * RJ - dist);
         assert!(rel(fn_, 100.0) < 1e-6); // kn * 1 um
@@ -409,7 +409,7 @@ fn bonded_joint_is_counted_as_bonded() {
     let j = w.add_joint(&[[-1.0, 0.0], [1.0, 0.0]], "joint").unwrap();
     let k = w.add_joint(&[[-1.0, -0.5], [1.0, -0.5]], "joint").unwrap();
     for i in 0..2 {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     assert_eq!(w.install_bonds("joint", 1e-9).unwrap(), 1);
     w.cycle(1).unwrap();

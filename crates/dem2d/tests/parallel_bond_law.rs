@@ -56,7 +56,7 @@ fn pair(kind: &str, p: &[(String, f64)], margin: Option<f64>) -> World {
     w.define_law("rock", kind, p).unwrap();
     w.set_default_law("rock").unwrap();
     for i in 0..2 {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     w
 }
@@ -69,17 +69,17 @@ fn bonded_pair(p: &[(String, f64)], margin: Option<f64>) -> World {
 
 /// Set the prescribed velocity of b and the spins of a and b.
 fn drive(w: &mut World, vb: [f64; 2], wa: f64, wb: f64) {
-    w.particles.vx[1] = vb[0];
-    w.particles.vy[1] = vb[1];
-    w.particles.w[0] = wa;
-    w.particles.w[1] = wb;
+    w.particles_mut().vx[1] = vb[0];
+    w.particles_mut().vy[1] = vb[1];
+    w.particles_mut().w[0] = wa;
+    w.particles_mut().w[1] = wb;
 }
 
 /// Cycle until the first crack (at most `max` steps) and return it.
 fn run_to_crack(w: &mut World, max: u64) -> dem2d::Crack {
     for _ in 0..max {
         w.cycle(1).unwrap();
-        if let Some(c) = w.cracks.first() {
+        if let Some(c) = w.cracks().first() {
             return *c;
         }
     }
@@ -103,7 +103,7 @@ fn tension_break_at_tensile_strength() {
     assert!((c.normal[0] + 1990.0).abs() < 1e-6, "{}", c.normal[0]);
     assert_eq!(w.bond_counts(), (1, 1));
     // The force on b pulls it back towards a (-x) and a towards b.
-    assert!((w.particles.fx[1] + 1990.0).abs() < 1e-6 && w.particles.fx[0] > 0.0);
+    assert!((w.particles().fx[1] + 1990.0).abs() < 1e-6 && w.particles().fx[0] > 0.0);
 
     let crack = run_to_crack(&mut w, 200);
     assert_eq!(crack.mode, CrackMode::Tension);
@@ -129,10 +129,10 @@ fn tension_break_at_tensile_strength() {
 
     // Broken: the bond force is gone at once, the discs are apart, so nothing acts any more.
     w.cycle(10).unwrap();
-    assert_eq!(w.cracks.len(), 1);
-    assert_eq!(w.active[0], 0);
+    assert_eq!(w.cracks().len(), 1);
+    assert_eq!(w.active()[0], 0);
     assert_eq!(w.bond_counts(), (0, 1));
-    assert_eq!(w.particles.fx[1], 0.0);
+    assert_eq!(w.particles().fx[1], 0.0);
 }
 
 // A bonded contact is kept when its discs are farther apart than the Verlet margin: with a
@@ -144,7 +144,7 @@ fn bond_survives_separation_beyond_the_margin() {
         let mut w = bonded_pair(&pb(&[("pb_mcf", 0.0)]), margin);
         drive(&mut w, [1e-3, 0.0], 0.0, 0.0);
         let c = run_to_crack(&mut w, 3000);
-        (c, w.rebuilds)
+        (c, w.rebuilds())
     };
     let (c_default, _) = run(None);
     let (c_tiny, rebuilds) = run(Some(1e-10));
@@ -200,13 +200,13 @@ fn bond_moment_resists_relative_rotation() {
     w.cycle(100).unwrap();
     let inertia = 2.0 / 3.0 * R * R * R;
     let expected = -KN_B * inertia * 100.0 * 1e-7;
-    let (ma, mb) = (w.particles.moment[0], w.particles.moment[1]);
+    let (ma, mb) = (w.particles().moment[0], w.particles().moment[1]);
     assert!(
         (mb - expected).abs() < 1e-9 * expected.abs(),
         "{mb} vs {expected}"
     );
     assert_eq!(ma, -mb);
-    assert_eq!(w.particles.fx[1], 0.0);
+    assert_eq!(w.particles().fx[1], 0.0);
 }
 
 // Shear under a normal load. Phase 1: push b towards a at 1 mm/s for 1000 steps (closing
@@ -234,7 +234,7 @@ fn shear_break_at_coulomb_strength_and_linear_after() {
     for _ in 0..6000 {
         w.cycle(1).unwrap();
         l.cycle(1).unwrap();
-        if let Some(k) = w.cracks.first() {
+        if let Some(k) = w.cracks().first() {
             crack = Some(*k);
             break;
         }
@@ -261,9 +261,9 @@ fn shear_break_at_coulomb_strength_and_linear_after() {
         let (a, b) = (w.particle_contacts(), l.particle_contacts());
         assert_eq!(a.normal, b.normal);
         assert_eq!(a.shear, b.shear);
-        assert_eq!(w.particles.fx, l.particles.fx);
-        assert_eq!(w.particles.fy, l.particles.fy);
-        assert_eq!(w.particles.moment, l.particles.moment);
+        assert_eq!(w.particles().fx, l.particles().fx);
+        assert_eq!(w.particles().fy, l.particles().fy);
+        assert_eq!(w.particles().moment, l.particles().moment);
     }
     assert!(
         w.particle_contacts().shear[0].abs() > 0.0,
@@ -287,10 +287,10 @@ fn unbonded_is_exactly_linear() {
         .unwrap();
         w.define_law("rock", kind, p).unwrap();
         w.set_default_law("rock").unwrap();
-        w.particles.vx[0] = 0.2;
-        w.particles.w[1] = 3.0;
+        w.particles_mut().vx[0] = 0.2;
+        w.particles_mut().w[1] = 3.0;
         w.cycle(5000).unwrap();
-        (w.state_checksum(), w.dt, w.energy_report())
+        (w.state_checksum(), w.dt(), w.energy_report())
     };
     let a = run("linear", &lin(1e6, 1e6, 0.5));
     let b = run("linear_pbond", &pb(&[]));
@@ -322,7 +322,7 @@ fn install_bonds_by_gap_and_timestep() {
     // Disc 1 has two bonds, so it sets the step: twice disc 0's sums.
     let dt = 0.8 * (m / (2.0 * kt)).sqrt().min((inertia_p / (2.0 * kr)).sqrt());
     w.cycle(1).unwrap();
-    assert!((w.dt - dt).abs() < 1e-12 * dt, "{} vs {dt}", w.dt);
+    assert!((w.dt() - dt).abs() < 1e-12 * dt, "{} vs {dt}", w.dt());
 
     let msg = |r: Result<usize, Error>| r.unwrap_err().to_string();
     assert!(msg(w.install_bonds("plain", 0.0)).contains("linear_pbond"));
@@ -341,10 +341,10 @@ fn checkpoint_keeps_bonds_and_cracks() {
     assert_eq!(copy.bond_counts(), (1, 1));
     w.cycle(1500).unwrap();
     copy.cycle(1500).unwrap();
-    assert_eq!(w.cracks.len(), 1);
-    assert_eq!(w.cracks, copy.cracks);
+    assert_eq!(w.cracks().len(), 1);
+    assert_eq!(w.cracks(), copy.cracks());
     let again = World::from_bytes(&w.to_bytes().unwrap()).unwrap();
-    assert_eq!(again.cracks, w.cracks);
+    assert_eq!(again.cracks(), w.cracks());
     assert_eq!(again.bond_counts(), (0, 1));
     assert_eq!(again.state_checksum(), w.state_checksum());
 }

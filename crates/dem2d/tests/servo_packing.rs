@@ -34,8 +34,8 @@ fn servo_wall_holds_target_stress() {
     let mut worst = 0.0f64;
     for _ in 0..5_000 {
         w.cycle(1).unwrap();
-        let measured = w.walls[top].force[1] / width; // particles push the top wall up
-        assert!((w.servos[s].measured - measured).abs() <= 1e-9 * target);
+        let measured = w.walls()[top].force[1] / width; // particles push the top wall up
+        assert!((w.servos()[s].measured - measured).abs() <= 1e-9 * target);
         worst = worst.max((measured - target).abs() / target);
     }
     assert!(
@@ -44,7 +44,7 @@ fn servo_wall_holds_target_stress() {
         100.0 * worst
     );
     // The wall really moved in to compact the lattice.
-    assert!(w.walls[top].displacement[1] < -1e-4);
+    assert!(w.walls()[top].displacement[1] < -1e-4);
 }
 
 /// CNS: the target follows sigma_n0 + k_cns delta_n as the wall moves out (dilation positive).
@@ -77,16 +77,16 @@ fn cns_target_follows_normal_displacement() {
             w.set_wall_velocity(1, [-0.002, 0.0]).unwrap();
             w.set_wall_velocity(3, [0.002, 0.0]).unwrap();
         }
-        let sv = &w.servos[s];
+        let sv = &w.servos()[s];
         let expected = 5e4 + k_cns * sv.delta_n;
         assert!((sv.target - expected).abs() <= 1e-9 * 5e4);
         // delta_n is the wall's own displacement, counted dilation (upward) positive, as it was
         // when the stress was measured (before the wall's last move of v dt).
-        let before_move = w.walls[top].displacement[1] - w.walls[top].velocity[1] * w.dt;
+        let before_move = w.walls()[top].displacement[1] - w.walls()[top].velocity[1] * w.dt();
         assert!((sv.delta_n - before_move).abs() < 1e-12);
     }
     // The run really exercised the stiffness term: the wall moved and the target changed.
-    assert!(w.servos[s].delta_n.abs() > 1e-6);
+    assert!(w.servos()[s].delta_n.abs() > 1e-6);
 }
 
 /// A servo that is removed leaves its wall free to be removed (a wall driven by a servo may
@@ -117,9 +117,9 @@ fn removed_servo_frees_its_wall() {
     assert!(w.remove_servo(s + 1).is_err());
     let gone = w.remove_servo(s).unwrap();
     assert_eq!(gone.walls, vec![top]);
-    assert!(w.servos.is_empty());
+    assert!(w.servos().is_empty());
     w.set_wall_velocity(top, [0.0, 0.0]).unwrap();
     w.cycle(10).unwrap();
     w.remove_walls(&[top]).unwrap();
-    assert_eq!(w.walls.len(), 3);
+    assert_eq!(w.walls().len(), 3);
 }

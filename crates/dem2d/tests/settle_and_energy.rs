@@ -22,14 +22,14 @@ fn disc_on_wall_settles_to_mg_over_kn() {
     w.add_wall([-0.1, 0.0], [0.1, 0.0], [0.0, 0.0], "l", 0)
         .unwrap();
     w.cycle(20_000).unwrap();
-    let m = w.particles.m[0];
-    let overlap = r - w.particles.y[0];
+    let m = w.particles().m[0];
+    let overlap = r - w.particles().y[0];
     let expected = m * g / kn;
     assert!(
         (overlap - expected).abs() < 1e-9 * expected,
         "{overlap} vs {expected}"
     );
-    assert!(w.particles.vy[0].abs() < 1e-12);
+    assert!(w.particles().vy[0].abs() < 1e-12);
 }
 
 /// No damping, no friction: the total mechanical energy (kinetic + strain) of 400 discs
@@ -59,7 +59,7 @@ fn energy_is_conserved_without_dissipation() {
         w.cycle(100).unwrap();
         samples.push(total(&w));
     }
-    assert_eq!(w.step, 100_000);
+    assert_eq!(w.step(), 100_000);
     let worst = samples
         .iter()
         .map(|e| (e - e0).abs() / e0)
@@ -75,8 +75,8 @@ fn energy_is_conserved_without_dissipation() {
         "energy drifts: {head} -> {tail}"
     );
     // Something did happen: the discs collided (energy moved into the springs and back).
-    assert!(w.rebuilds > 10);
-    assert!(w.energy.friction == 0.0 && w.energy.damping == 0.0);
+    assert!(w.rebuilds() > 10);
+    assert!(w.energy().friction == 0.0 && w.energy().damping == 0.0);
 }
 
 /// With friction and damping, the energy books balance: kinetic + strain + dissipated - work
@@ -89,7 +89,7 @@ fn energy_balance_with_dissipation() {
         p.timestep = TimeStep::Auto { safety: 0.2 };
     });
     let mut w = packing_world(15, 15, 3, prm, 0.5);
-    w.walls[2].velocity = [0.0, -0.01]; // the top wall pushes down: boundary work
+    w.set_wall_velocity(2, [0.0, -0.01]).unwrap(); // the top wall pushes down: boundary work
     let b0 = w.energy_report().balance();
     w.cycle(20_000).unwrap();
     let e = w.energy_report();

@@ -51,14 +51,14 @@ fn world(law: &[(String, f64)], x: &[f64], y: &[f64]) -> World {
     w.set_default_law("rock").unwrap();
     w.add_joint(&[[-10.0, 0.0], [10.0, 0.0]], "joint").unwrap();
     for i in 0..n {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     w
 }
 
 /// (Fn, Fs) of the only particle-particle contact.
 fn forces(w: &World) -> (f64, f64) {
-    w.laws[w.pp.law[0] as usize].normal_shear(&w.pp.state[0])
+    w.laws()[w.pp().law[0] as usize].normal_shear(&w.pp().state[0])
 }
 
 // Head-on: b above a, pressed down along n_j at 1 mm/s from 1 um of overlap. The force pass sees
@@ -79,9 +79,9 @@ fn head_on_geometric_normal_force_is_kn_a_times_extent_overlap() {
     for x_b in [0.0, 0.6 * R] {
         let y0 = if x_b == 0.0 { 2.0 * R - 1e-6 } else { 1.6 * R };
         let mut w = world(&joint_law(1.0, &[]), &[0.0, x_b], &[-R, y0 - R]);
-        w.particles.vy[1] = -1e-3;
+        w.particles_mut().vy[1] = -1e-3;
         for k in 0..300 {
-            let before = w.particles.y[1] - w.particles.y[0];
+            let before = w.particles().y[1] - w.particles().y[0];
             w.cycle(1).unwrap();
             let (fn_, fs) = forces(&w);
             let g = 2.0 * R - before;
@@ -97,7 +97,7 @@ fn head_on_geometric_normal_force_is_kn_a_times_extent_overlap() {
                 "x_b {x_b} step {k}: {fn_} vs {expect}"
             );
             assert_eq!(fs, 0.0);
-            let out = [w.pp.out[0].half(0), w.pp.out[0].half(1)];
+            let out = [w.pp().out[0].half(0), w.pp().out[0].half(1)];
             assert_eq!((out[0].m, out[1].m), (0.0, 0.0), "central normal force");
             if x_b == 0.0 {
                 assert_eq!(u, 1.0);
@@ -120,7 +120,7 @@ fn head_on_geometric_normal_force_is_kn_a_times_extent_overlap() {
     }
     // The same head-on press, incremental: 300 steps of 1 nm, the initial 1 um ignored.
     let mut w = world(&joint_law(0.0, &[]), &[0.0, 0.0], &[-R, R - 1e-6]);
-    w.particles.vy[1] = -1e-3;
+    w.particles_mut().vy[1] = -1e-3;
     w.cycle(300).unwrap();
     let expect = KN * A * 300.0 * 1e-9;
     assert!(
@@ -166,27 +166,27 @@ fn sliding_disc_carries_kn_a_d_on_every_disc_it_meets_only_in_geometric_mode() {
         x.extend(x_row);
         y.extend([-R; 4]);
         let mut w = world(&joint_law(geom, &[]), &x, &y);
-        w.particles.vx[0] = 10.0;
+        w.particles_mut().vx[0] = 10.0;
         let joint = w.law_index("joint").unwrap();
         let mut met = [0usize; 4]; // steps in contact, per lower disc
         let mut fn_max = [0.0f64; 4];
         for _ in 0..10_000 {
             w.cycle(1).unwrap();
-            for c in 0..w.pp.len() {
-                let law: &Law = &w.laws[w.pp.law[c] as usize];
-                let st = &w.pp.state[c];
-                let [a, b] = w.pp.ids[c];
+            for c in 0..w.pp().len() {
+                let law: &Law = &w.laws()[w.pp().law[c] as usize];
+                let st = &w.pp().state[c];
+                let [a, b] = w.pp().ids[c];
                 if a != 0 {
                     // The row's discs sit exactly touching: rock-law candidates, never loaded.
-                    assert_ne!(w.pp.law[c], joint);
+                    assert_ne!(w.pp().law[c], joint);
                     continue;
                 }
-                assert_eq!(w.pp.law[c], joint);
+                assert_eq!(w.pp().law[c], joint);
                 let i = b as usize - 1;
                 // Touching in this step's force pass: the overlap, from the positions before the
                 // step's move (x_0 - 1e-5).
-                let dx = w.particles.x[b as usize] - (w.particles.x[0] - 1e-5);
-                let dy = w.particles.y[b as usize] - w.particles.y[0];
+                let dx = w.particles().x[b as usize] - (w.particles().x[0] - 1e-5);
+                let dy = w.particles().y[b as usize] - w.particles().y[0];
                 if dx * dx + dy * dy >= (2.0 * R).powi(2) {
                     assert!(!law.active(st));
                     continue;
@@ -258,8 +258,8 @@ fn bonded_geometric_joint_starts_unloaded_and_breaks_in_tension() {
         (0.0, 0.0),
         "a new bond starts from the current (zero) force"
     );
-    w.particles.vy[1] = 1e-3;
-    let step0 = w.step;
+    w.particles_mut().vy[1] = 1e-3;
+    let step0 = w.step();
     w.cycle(990).unwrap();
     let (fn_, _) = forces(&w);
     let expect = -989.0 * 10.0 * A;
@@ -267,10 +267,10 @@ fn bonded_geometric_joint_starts_unloaded_and_breaks_in_tension() {
         (fn_ - expect).abs() < 1e-6 * expect.abs(),
         "bonded joints carry tension: {fn_} vs {expect}"
     );
-    assert!(w.cracks.is_empty());
+    assert!(w.cracks().is_empty());
     w.cycle(20).unwrap();
-    assert_eq!(w.cracks.len(), 1);
-    let c = w.cracks[0];
+    assert_eq!(w.cracks().len(), 1);
+    let c = w.cracks()[0];
     assert_eq!(c.mode, CrackMode::Tension);
     let k = (c.step - step0 + 1) as i64;
     assert!((k - 1001).abs() <= 1, "pull step {k}");
@@ -289,12 +289,12 @@ fn bonded_geometric_joint_breaks_in_shear_at_cohesion_plus_friction() {
     let mut w = world(&law, &[0.0, 0.0], &[-R, R - 5e-7]);
     w.cycle(1).unwrap();
     assert_eq!(w.install_bonds("joint", 1e-9).unwrap(), 1);
-    w.particles.vx[1] = 1e-3;
+    w.particles_mut().vx[1] = 1e-3;
     let strength = 1e4 + 5000.0 * 30f64.to_radians().tan();
     let mut broke_at = None;
     for k in 1..=2700u64 {
         w.cycle(1).unwrap();
-        if !w.cracks.is_empty() {
+        if !w.cracks().is_empty() {
             broke_at = Some(k);
             break;
         }
@@ -303,7 +303,7 @@ fn bonded_geometric_joint_breaks_in_shear_at_cohesion_plus_friction() {
         assert!((forces(&w).0 - 100.0).abs() < F32_REL * 100.0);
     }
     assert_eq!(broke_at, Some((strength / 5.0).ceil() as u64));
-    assert_eq!(w.cracks[0].mode, CrackMode::Shear);
+    assert_eq!(w.cracks()[0].mode, CrackMode::Shear);
     w.cycle(10).unwrap();
     let (fn_, fs) = forces(&w);
     assert!((fs.abs() - 0.5 * fn_).abs() < 1e-9 * fn_, "{fn_} {fs}");
@@ -341,7 +341,7 @@ fn sj_geom_must_be_0_or_1_and_geometric_walls_are_rejected() {
         .unwrap_err();
     assert!(err.to_string().contains("sj_geom"), "{err}");
     let inc = w.law_index("inc").unwrap() as usize;
-    assert!(matches!(&w.laws[inc], Law::SmoothJoint(l) if !l.geometric));
+    assert!(matches!(&w.laws()[inc], Law::SmoothJoint(l) if !l.geometric));
     // A law no wall uses may still be redefined as geometric.
     w.define_law("joint", "smooth_joint", &joint_law(1.0, &[]))
         .unwrap();
@@ -375,8 +375,8 @@ fn geometric_force_is_continuous_at_contact_creation() {
         let (nx, ny) = (l / dist, h / dist);
         let (f_nj, f_n) = (scale * (ww - 0.5 * u * dw), 0.5 * scale * dw);
         let expect = [f_n * nx, f_nj + f_n * ny];
-        let got = if !w.pp.is_empty() {
-            w.pp.out[0].f
+        let got = if !w.pp().is_empty() {
+            w.pp().out[0].f
         } else {
             [0.0, 0.0]
         };
@@ -415,8 +415,8 @@ fn geometric_contact_life_conserves_energy() {
         &[0.0, -half_window - 1e-4],
         &[-R, R - d],
     );
-    w.particles.fixity[1] = fix::Y | fix::ROT;
-    w.particles.vx[1] = 10.0;
+    w.particles_mut().fixity[1] = fix::Y | fix::ROT;
+    w.particles_mut().vx[1] = 10.0;
     let total = |w: &World| {
         let e = w.energy_report();
         e.kinetic + e.strain
@@ -429,13 +429,13 @@ fn geometric_contact_life_conserves_energy() {
         w.cycle(1).unwrap();
         worst = worst.max((total(&w) - e0).abs());
         strain_max = strain_max.max(w.energy_report().strain);
-        if !w.pp.is_empty() {
-            fx_max = fx_max.max(w.pp.out[0].f[0].abs());
+        if !w.pp().is_empty() {
+            fx_max = fx_max.max(w.pp().out[0].f[0].abs());
         }
     }
     let end = (total(&w) - e0).abs();
     eprintln!("drift: worst {worst:e} J, end {end:e} J, max |F_x| {fx_max} N");
-    assert!(w.particles.x[1] > half_window, "b has passed a");
+    assert!(w.particles().x[1] > half_window, "b has passed a");
     assert!(
         (strain_max - jump).abs() < 1e-3 * jump,
         "the pair reached its full strain energy {jump} J: {strain_max}"
@@ -482,24 +482,26 @@ fn geometric_resting_joint_settles_under_constant_load() {
     w.set_default_law("rock").unwrap();
     w.add_joint(&[[-10.0, 0.0], [10.0, 0.0]], "joint").unwrap();
     for i in 0..2 {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
-    w.particles.fixity[2] = fix::ROT;
-    let m = w.particles.m[2];
-    w.params.gravity = [0.0, -p_load / m];
+    w.particles_mut().fixity[2] = fix::ROT;
+    let m = w.particles().m[2];
+    let mut q = w.params().clone();
+    q.gravity = [0.0, -p_load / m];
+    w.set_params(q).unwrap(); // before the first step, so the rebuild it asks for changes nothing
     w.cycle(50_000).unwrap();
     let ke = w.energy_report().kinetic;
-    let sink = (R - dt_touch + 1e-5) - w.particles.y[2] - 1e-5; // closure beyond D_t
-    let fy: f64 = (0..w.pp.len()).map(|c| w.pp.out[c].f[1]).sum();
+    let sink = (R - dt_touch + 1e-5) - w.particles().y[2] - 1e-5; // closure beyond D_t
+    let fy: f64 = (0..w.pp().len()).map(|c| w.pp().out[c].f[1]).sum();
     eprintln!("kinetic {ke:e} J, closure beyond D_t {sink:e} m, joint force {fy} N vs {p_load}");
     assert!(ke < 1e-12, "kinetic energy {ke} J");
     assert!((fy - p_load).abs() < 1e-6 * p_load, "{fy} vs {p_load}");
     // At rest inside the ramp: each pair carries a share 0 < W < 1 of its kn A delta.
     let delta = dt_touch + sink;
     assert!(sink > 0.0, "{sink}");
-    for c in 0..w.pp.len() {
-        let (fn_, _) = w.laws[w.pp.law[c] as usize].normal_shear(&w.pp.state[c]);
-        if w.pp.ids[c][1] == 2 || w.pp.ids[c][0] == 2 {
+    for c in 0..w.pp().len() {
+        let (fn_, _) = w.laws()[w.pp().law[c] as usize].normal_shear(&w.pp().state[c]);
+        if w.pp().ids[c][1] == 2 || w.pp().ids[c][0] == 2 {
             let full = KN * A * delta;
             assert!(fn_ > 0.0 && fn_ < 0.99 * full, "pair {c}: {fn_} of {full}");
         }

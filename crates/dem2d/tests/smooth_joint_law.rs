@@ -43,20 +43,20 @@ fn pair(p: &[(String, f64)], b: [f64; 2]) -> World {
     w.set_default_law("rock").unwrap();
     w.add_joint(&[[-1.0, R], [1.0, R]], "joint").unwrap();
     for i in 0..2 {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     w
 }
 
 /// (Fn, Fs) of the only particle-particle contact, read from the candidate list.
 fn forces(w: &World) -> (f64, f64) {
-    let law = &w.laws[w.pp.law[0] as usize];
-    law.normal_shear(&w.pp.state[0])
+    let law = &w.laws()[w.pp().law[0] as usize];
+    law.normal_shear(&w.pp().state[0])
 }
 
 fn set_v(w: &mut World, i: usize, v: [f64; 2]) {
-    w.particles.vx[i] = v[0];
-    w.particles.vy[i] = v[1];
+    w.particles_mut().vx[i] = v[0];
+    w.particles_mut().vy[i] = v[1];
 }
 
 #[test]
@@ -91,7 +91,7 @@ fn blocked_dilation_raises_normal_force_by_kn_a_tan_psi_per_slip() {
     let (fn0, fs0) = forces(&w);
     assert!((fn0 - 200.0).abs() < 1e-6, "{fn0}");
     assert_eq!(fs0, 0.0);
-    assert_eq!(w.pp.law[0], w.law_index("joint").unwrap());
+    assert_eq!(w.pp().law[0], w.law_index("joint").unwrap());
     set_v(&mut w, 1, [1e-3, 0.0]);
     let mut prev_fn = fn0;
     let mut slipping = 0;
@@ -147,8 +147,8 @@ fn bonded_joint_breaks_in_tension_at_its_tensile_strength() {
         "bonded joints carry tension: {fn_}"
     );
     w.cycle(20).unwrap();
-    assert_eq!(w.cracks.len(), 1);
-    let c = w.cracks[0];
+    assert_eq!(w.cracks().len(), 1);
+    let c = w.cracks()[0];
     assert_eq!(c.mode, CrackMode::Tension);
     assert!((c.step as i64 + 1 - 1000).abs() <= 1, "step {}", c.step);
     assert!(
@@ -194,14 +194,14 @@ fn bonded_joint_breaks_in_shear_at_cohesion_plus_friction() {
     let mut broke_at = None;
     for k in 1..=2700u64 {
         w.cycle(1).unwrap();
-        if !w.cracks.is_empty() {
+        if !w.cracks().is_empty() {
             broke_at = Some(k);
             break;
         }
     }
     let k = broke_at.expect("no shear break");
     assert_eq!(k, (strength / 5.0).ceil() as u64);
-    let c = w.cracks[0];
+    let c = w.cracks()[0];
     assert_eq!(c.mode, CrackMode::Shear);
     assert!(
         (c.shear_stress - strength).abs() <= 5.0,
@@ -265,7 +265,7 @@ fn barton_bandis_closure_follows_the_hyperbola_then_the_wall_stiffness() {
     w.set_default_law("rock").unwrap();
     w.add_joint(&[[-1.0, r], [1.0, r]], "joint").unwrap();
     for i in 0..2 {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     set_v(&mut w, 1, [0.0, -1e-2]);
     let sigma_max = kini * dmax / (1.0 - dmax / vm);
@@ -288,8 +288,8 @@ fn barton_bandis_closure_follows_the_hyperbola_then_the_wall_stiffness() {
 
 /// Contacts (a, b, law) of the candidate list.
 fn laws_of(w: &World) -> Vec<(u32, u32, u16)> {
-    (0..w.pp.len())
-        .map(|c| (w.pp.ids[c][0], w.pp.ids[c][1], w.pp.law[c]))
+    (0..w.pp().len())
+        .map(|c| (w.pp().ids[c][0], w.pp().ids[c][1], w.pp().law[c]))
         .collect()
 }
 
@@ -313,13 +313,13 @@ fn contacts_across_recorded_sides_are_smooth_joints_whenever_they_form() {
         assert_eq!(w.joint_sides(), &[0, 1, 0]);
         w.set_joint_side_checking(checking);
         for i in 0..3 {
-            w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+            w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
         }
         w.cycle(1).unwrap();
-        assert!(w.pp.is_empty(), "nothing is near anything yet");
-        w.particles.x[1] = 1.99 * R;
-        w.particles.y[1] = -R;
-        w.particles.x[2] = -1.99 * R;
+        assert!(w.pp().is_empty(), "nothing is near anything yet");
+        w.particles_mut().x[1] = 1.99 * R;
+        w.particles_mut().y[1] = -R;
+        w.particles_mut().x[2] = -1.99 * R;
         w.invalidate();
         w.cycle(1).unwrap();
         let (rock, joint) = (w.law_index("rock").unwrap(), w.law_index("joint").unwrap());
@@ -358,7 +358,7 @@ fn adding_a_joint_cuts_existing_contacts() {
     let joint = w.law_index("joint").unwrap();
     assert_eq!(laws_of(&w), vec![(0, 1, joint), (1, 2, rock)]);
     assert_eq!(w.install_bonds("rock", 1e-9).unwrap(), 1);
-    match &w.laws[joint as usize] {
+    match &w.laws()[joint as usize] {
         Law::SmoothJoint(_) => {}
         l => panic!("{}", l.kind()),
     }
@@ -474,7 +474,7 @@ fn checkpoint_round_trip_with_joints() {
     w.cycle(500).unwrap();
     w.set_joint_side_checking(false);
     let mut copy = World::from_bytes(&w.to_bytes().unwrap()).unwrap();
-    assert_eq!(copy.joints, w.joints);
+    assert_eq!(copy.joints(), w.joints());
     assert!(!copy.joint_side_checking());
     assert_eq!(forces(&copy), forces(&w));
     w.cycle(300).unwrap();
@@ -594,7 +594,7 @@ fn normalized_sections_add_up_to_the_joint_length() {
     w.set_default_law("rock").unwrap();
     let j = w.add_joint(&[[-R, R], [9.0 * R, R]], "joint").unwrap();
     for i in 0..n {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
     let err = w.normalize_joint_sections(j).unwrap_err();
     assert!(err.to_string().contains("carries load"), "{err}");
@@ -602,12 +602,16 @@ fn normalized_sections_add_up_to_the_joint_length() {
     assert_eq!(w.joint_section_scale(j).unwrap(), 1.0);
     // Each stacked pair closes by 1 um more in its first step (b moves down at 1 mm/s).
     for k in 0..4 {
-        w.particles.vy[2 * k + 1] = -1e-3;
+        w.particles_mut().vy[2 * k + 1] = -1e-3;
     }
     w.cycle(1).unwrap();
     let fns = |w: &World| -> Vec<f64> {
-        (0..w.pp.len())
-            .map(|c| w.laws[w.pp.law[c] as usize].normal_shear(&w.pp.state[c]).0)
+        (0..w.pp().len())
+            .map(|c| {
+                w.laws()[w.pp().law[c] as usize]
+                    .normal_shear(&w.pp().state[c])
+                    .0
+            })
             .collect()
     };
     let before = fns(&w);
@@ -615,9 +619,9 @@ fn normalized_sections_add_up_to_the_joint_length() {
     assert!((scale - 1.25).abs() < 1e-15, "{scale}");
     let after = fns(&w);
     let mut loaded = 0;
-    for c in 0..w.pp.len() {
+    for c in 0..w.pp().len() {
         // Neighbours on one side (2R apart) are rock candidates.
-        let dem2d::ContactState::SmoothJoint(s) = &w.pp.state[c] else {
+        let dem2d::ContactState::SmoothJoint(s) = &w.pp().state[c] else {
             continue;
         };
         assert!((s.area - 2.5 * R).abs() < 1e-15);
@@ -629,14 +633,14 @@ fn normalized_sections_add_up_to_the_joint_length() {
     assert_eq!(loaded, 4);
     // The fifth pair closes: its top disc moves down 2 um.
     for k in 0..4 {
-        w.particles.vy[2 * k + 1] = 0.0;
+        w.particles_mut().vy[2 * k + 1] = 0.0;
     }
-    w.particles.vy[9] = -1e-3;
+    w.particles_mut().vy[9] = -1e-3;
     w.cycle(2000).unwrap();
-    let last = (0..w.pp.len())
-        .find(|&c| w.pp.ids[c] == [8, 9])
+    let last = (0..w.pp().len())
+        .find(|&c| w.pp().ids[c] == [8, 9])
         .expect("the fifth pair is a candidate");
-    let dem2d::ContactState::SmoothJoint(s) = &w.pp.state[last] else {
+    let dem2d::ContactState::SmoothJoint(s) = &w.pp().state[last] else {
         panic!("a joint contact")
     };
     assert!(s.delta > 0.0 && (s.area - 2.5 * R).abs() < 1e-15);

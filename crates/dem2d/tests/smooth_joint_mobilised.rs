@@ -156,14 +156,14 @@ fn bad_mobilised_start_values_are_errors_naming_the_field() {
 
 /// The smooth-joint state of contact `c`.
 fn joint_state(w: &World, c: usize) -> &SmoothJointState {
-    match &w.pp.state[c] {
+    match &w.pp().state[c] {
         ContactState::SmoothJoint(s) => s,
         _ => panic!("contact {c} is not a smooth joint"),
     }
 }
 
 fn joint_law(w: &World) -> &SmoothJointLaw {
-    match &w.laws[w.law_index("joint").unwrap() as usize] {
+    match &w.laws()[w.law_index("joint").unwrap() as usize] {
         Law::SmoothJoint(l) => l,
         _ => unreachable!(),
     }
@@ -203,15 +203,19 @@ fn a_new_contact_takes_the_mobilisation_of_the_joint_on_either_side() {
     w.set_default_law("rock").unwrap();
     w.add_joint(&[[-1.0, R], [1.0, R]], "joint").unwrap();
     for i in 0..4 {
-        w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
     }
-    w.particles.vy[1] = -1e-3;
+    w.particles_mut().vy[1] = -1e-3;
     w.cycle(1000).unwrap();
-    w.particles.vy[1] = 0.0;
-    w.particles.vx[1] = 1e-3;
+    w.particles_mut().vy[1] = 0.0;
+    w.particles_mut().vx[1] = 1e-3;
     w.cycle(1500).unwrap();
-    let c1 = (0..w.pp.len()).find(|&c| w.pp.ids[c] == [0, 1]).unwrap();
-    let c2 = (0..w.pp.len()).find(|&c| w.pp.ids[c] == [2, 3]).unwrap();
+    let c1 = (0..w.pp().len())
+        .find(|&c| w.pp().ids[c] == [0, 1])
+        .unwrap();
+    let c2 = (0..w.pp().len())
+        .find(|&c| w.pp().ids[c] == [2, 3])
+        .unwrap();
     let fn1 = joint_law(&w).normal_force(joint_state(&w, c1));
     assert!((fn1 - KN * A * 1e-6).abs() < 1e-6 * fn1);
     assert_eq!(joint_state(&w, c1).fs, MU * fn1);
@@ -219,7 +223,7 @@ fn a_new_contact_takes_the_mobilisation_of_the_joint_on_either_side() {
     assert_eq!(joint_state(&w, c2).normal(), [0.0, -1.0]);
     // Pair 2 is 2e-9 m apart: pressed at 1 mm/s (0.98e-9 m of approach per step) it touches on
     // the fourth pass.
-    w.particles.vy[2] = -1e-3;
+    w.particles_mut().vy[2] = -1e-3;
     let mut loaded = 0;
     for _ in 0..50 {
         w.cycle(1).unwrap();
@@ -228,7 +232,7 @@ fn a_new_contact_takes_the_mobilisation_of_the_joint_on_either_side() {
         if fn2 > 0.0 {
             loaded += 1;
             assert!((s2.fs - MU * fn2).abs() < 1e-12 * fn2, "{} {fn2}", s2.fs);
-            let on_upper = w.pp.out[c2].half(0).f; // disc 2, body a
+            let on_upper = w.pp().out[c2].half(0).f; // disc 2, body a
             assert!(on_upper[0] < 0.0 && (on_upper[0] + MU * fn2).abs() < 1e-9 * fn2);
         }
         assert_eq!(joint_law(&w).mob, 1.0);
@@ -252,10 +256,10 @@ fn jointed(threads: usize) -> World {
         .unwrap();
     // The halves driven into each other and the upper one sideways, so that contacts across the
     // joint form, load and shear within the test's few hundred steps.
-    for i in 0..w.particles.len() {
-        let up = w.particles.y[i] > 60e-3;
-        w.particles.vy[i] += if up { -0.2 } else { 0.2 };
-        w.particles.vx[i] += if up { 0.1 } else { 0.0 };
+    for i in 0..w.particles().len() {
+        let up = w.particles().y[i] > 60e-3;
+        w.particles_mut().vy[i] += if up { -0.2 } else { 0.2 };
+        w.particles_mut().vx[i] += if up { 0.1 } else { 0.0 };
     }
     w.set_threads(threads).unwrap();
     w
@@ -281,7 +285,7 @@ fn mobilised_start_is_deterministic_across_threads_and_checkpoints() {
         b.cycle(200).unwrap();
         assert_eq!(fingerprint(&a), fingerprint(&b));
     }
-    assert!(a.pp.len() > dem2d::par::CHUNK);
+    assert!(a.pp().len() > dem2d::par::CHUNK);
     let mut c = World::from_bytes(&a.to_bytes().unwrap()).unwrap();
     assert_eq!(joint_law(&c).mob, joint_law(&a).mob);
     a.cycle(300).unwrap();

@@ -36,17 +36,17 @@ fn head_on_duration_and_restitution() {
     w.define_law("l", "linear", &lin(KN, KN, 0.0)).unwrap();
     w.set_default_law("l").unwrap();
     let v0 = 0.1;
-    w.particles.vx[0] = v0;
-    w.particles.vx[1] = -v0;
+    w.particles_mut().vx[0] = v0;
+    w.particles_mut().vx[1] = -v0;
     let (mut start, mut end) = (None, None);
     for _ in 0..20_000 {
         w.cycle(1).unwrap();
-        let touching = w.active[0] > 0;
+        let touching = w.active()[0] > 0;
         if touching && start.is_none() {
-            start = Some(w.time);
+            start = Some(w.time());
         }
         if !touching && start.is_some() && end.is_none() {
-            end = Some(w.time);
+            end = Some(w.time());
             break;
         }
     }
@@ -57,12 +57,12 @@ fn head_on_duration_and_restitution() {
         (duration - t_contact).abs() <= 2.0 * dt,
         "duration {duration} vs {t_contact}"
     );
-    let e = (w.particles.vx[1] - w.particles.vx[0]) / (2.0 * v0);
+    let e = (w.particles().vx[1] - w.particles().vx[0]) / (2.0 * v0);
     // A force switching on part-way through a step changes the impulse by at most
     // kn v dt^2, i.e. a relative velocity error (omega dt)^2 / 2 ~ 5e-6 per event.
     assert!((e - 1.0).abs() < 1e-4, "restitution {e}");
     // Momentum is conserved exactly up to rounding: the pair forces are equal and opposite.
-    assert!((w.particles.vx[0] + w.particles.vx[1]).abs() < 1e-15);
+    assert!((w.particles().vx[0] + w.particles().vx[1]).abs() < 1e-15);
 }
 
 /// Halving the time step leaves the collision outcome unchanged (to the accuracy above).
@@ -78,11 +78,11 @@ fn head_on_independent_of_timestep() {
             .unwrap();
         w.define_law("l", "linear", &lin(KN, KN, 0.0)).unwrap();
         w.set_default_law("l").unwrap();
-        w.particles.vx[0] = 0.1;
-        while w.time < 0.01 {
+        w.particles_mut().vx[0] = 0.1;
+        while w.time() < 0.01 {
             w.cycle(1).unwrap();
         }
-        (w.particles.vx[0], w.particles.vx[1])
+        (w.particles().vx[0], w.particles().vx[1])
     };
     // Equal masses exchange velocities: 0.1 -> 0 and 0 -> 0.1. The only error is where the
     // contact switches on and off inside a step; it shrinks with dt (measured: 2.3e-2, 4.5e-3,
@@ -124,14 +124,14 @@ fn oblique(vt: f64, vn: f64, fric: f64) -> Impact {
     w.set_default_law("l").unwrap();
     w.add_wall([-1.0, 0.0], [1.0, 0.0], [0.0, 0.0], "l", 0)
         .unwrap();
-    w.particles.vx[0] = vt;
-    w.particles.vy[0] = -vn;
+    w.particles_mut().vx[0] = vt;
+    w.particles_mut().vy[0] = -vn;
     let (mut jn, mut jt, mut max_ratio) = (0.0, 0.0, 0.0f64);
     let mut touched = false;
     let mut history = Vec::new();
     for _ in 0..100_000 {
         w.cycle(1).unwrap();
-        let f = w.walls[0].force; // force of the disc on the wall
+        let f = w.walls()[0].force; // force of the disc on the wall
         if f[1] != 0.0 {
             touched = true;
             max_ratio = max_ratio.max(f[0].abs() / (-f[1]));
@@ -153,8 +153,8 @@ fn oblique(vt: f64, vn: f64, fric: f64) -> Impact {
         jt,
         max_ratio,
         max_ratio_core,
-        vt_after: w.particles.vx[0],
-        w_after: w.particles.w[0],
+        vt_after: w.particles().vx[0],
+        w_after: w.particles().w[0],
     }
 }
 
@@ -270,10 +270,10 @@ fn dashpot_restitution() {
     prm.push(("dp_nratio".into(), beta));
     w.define_law("l", "linear", &prm).unwrap();
     w.set_default_law("l").unwrap();
-    w.particles.vx[0] = 0.1;
-    w.particles.vx[1] = -0.1;
+    w.particles_mut().vx[0] = 0.1;
+    w.particles_mut().vx[1] = -0.1;
     w.cycle(8000).unwrap();
-    let e = (w.particles.vx[1] - w.particles.vx[0]) / 0.2;
+    let e = (w.particles().vx[1] - w.particles().vx[0]) / 0.2;
     let root = (1.0 - beta * beta).sqrt();
     let th = PI - (2.0 * beta * root / (1.0 - 2.0 * beta * beta)).atan(); // wd t*
     let theory = -(-beta * th / root).exp() * (th.cos() - beta / root * th.sin());
@@ -310,9 +310,9 @@ fn density_scaling_keeps_static_equilibrium() {
     w.add_wall([-1.0, 0.0], [1.0, 0.0], [0.0, 0.0], "l", 0)
         .unwrap();
     w.cycle(5000).unwrap();
-    assert_eq!(w.dt, 1.0);
+    assert_eq!(w.dt(), 1.0);
     let expected = mass() * 9.81 / KN;
-    let overlap = R - w.particles.y[0];
+    let overlap = R - w.particles().y[0];
     assert!(
         (overlap - expected).abs() < 1e-9 * expected,
         "{overlap} vs {expected}"

@@ -8,7 +8,7 @@ use pyo3::types::PyDict;
 /// The crack log as columns: time (s), step, x, y (m), mode (0 tension, 1 shear), a, b,
 /// width (m), normal_stress (Pa, compression positive), shear_stress (Pa).
 pub fn cracks_dict<'py>(py: Python<'py>, w: &World) -> PyResult<Bound<'py, PyDict>> {
-    let c = &w.cracks;
+    let c = w.cracks();
     let col = |f: fn(&dem2d::Crack) -> f64| c.iter().map(f).collect::<Vec<f64>>();
     let d = PyDict::new(py);
     d.set_item("time", col(|k| k.time).into_pyarray(py))?;
@@ -37,9 +37,9 @@ pub fn cracks_dict<'py>(py: Python<'py>, w: &World) -> PyResult<Bound<'py, PyDic
 /// Cracks logged so far by mode: (tension, shear).
 pub fn crack_counts(w: &World) -> (usize, usize) {
     let t = w
-        .cracks
+        .cracks()
         .iter()
         .filter(|c| c.mode == CrackMode::Tension)
         .count();
-    (t, w.cracks.len() - t)
+    (t, w.cracks().len() - t)
 }

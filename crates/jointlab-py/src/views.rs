@@ -30,7 +30,7 @@ pub fn contacts_dict<'py>(py: Python<'py>, w: &World, walls: bool) -> PyResult<B
 /// One servo's state at its last update.
 pub fn servo_dict<'py>(py: Python<'py>, w: &World, servo: usize) -> PyResult<Bound<'py, PyDict>> {
     let s = w
-        .servos
+        .servos()
         .get(servo)
         .ok_or_else(|| invalid(format!("servo index {servo} out of range")))?;
     let d = PyDict::new(py);
@@ -66,11 +66,11 @@ pub fn energy_dict<'py>(py: Python<'py>, w: &World) -> PyResult<Bound<'py, PyDic
 /// Wall end points as a (W, 2, 2) array: [wall, end, xy].
 pub fn wall_segments<'py>(py: Python<'py>, w: &World) -> Bound<'py, numpy::PyArray3<f64>> {
     let flat: Vec<f64> = w
-        .walls
+        .walls()
         .iter()
         .flat_map(|s| [s.p0[0], s.p0[1], s.p1[0], s.p1[1]])
         .collect();
     flat.into_pyarray(py)
-        .reshape([w.walls.len(), 2, 2])
+        .reshape([w.walls().len(), 2, 2])
         .expect("4 values per wall")
 }

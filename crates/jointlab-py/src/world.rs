@@ -216,7 +216,7 @@ impl PyWorld {
     /// times `safety`. Takes effect at the next step.
     #[pyo3(signature = (timestep=None, safety=0.8))]
     fn set_timestep(&mut self, timestep: Option<f64>, safety: f64) -> PyResult<()> {
-        let mut params = self.inner.params.clone();
+        let mut params = self.inner.params().clone();
         params.timestep = match timestep {
             Some(dt) => TimeStep::Fixed(dt),
             None => TimeStep::Auto { safety },
@@ -277,91 +277,91 @@ impl PyWorld {
 
     #[getter]
     fn time(&self) -> f64 {
-        self.inner.time
+        self.inner.time()
     }
 
     #[getter]
     fn step(&self) -> u64 {
-        self.inner.step
+        self.inner.step()
     }
 
     /// Time step of the last step (s); 0 before the first cycle under the automatic step.
     #[getter]
     fn dt(&self) -> f64 {
-        self.inner.dt
+        self.inner.dt()
     }
 
     #[getter]
     fn rebuilds(&self) -> u64 {
-        self.inner.rebuilds
+        self.inner.rebuilds()
     }
 
     fn __len__(&self) -> usize {
-        self.inner.particles.len()
+        self.inner.particles().len()
     }
 
     #[getter]
     fn num_walls(&self) -> usize {
-        self.inner.walls.len()
+        self.inner.walls().len()
     }
 
     /// Active contacts (particle-particle, particle-wall) at the last step.
     #[getter]
     fn active_contacts(&self) -> (usize, usize) {
-        (self.inner.active[0], self.inner.active[1])
+        (self.inner.active()[0], self.inner.active()[1])
     }
 
     /// Candidate contacts held by the neighbour lists (particle-particle, particle-wall),
     /// touching or within the Verlet margin.
     #[getter]
     fn candidate_contacts(&self) -> (usize, usize) {
-        (self.inner.pp.len(), self.inner.pw.len())
+        (self.inner.pp().len(), self.inner.pw().len())
     }
 
     #[getter]
     fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        xy_array(py, &self.inner.particles.x, &self.inner.particles.y)
+        xy_array(py, &self.inner.particles().x, &self.inner.particles().y)
     }
 
     #[getter]
     fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        xy_array(py, &self.inner.particles.vx, &self.inner.particles.vy)
+        xy_array(py, &self.inner.particles().vx, &self.inner.particles().vy)
     }
 
     /// Resultant force on each disc at the last step (contacts, gravity and applied; N/m).
     #[getter]
     fn forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        xy_array(py, &self.inner.particles.fx, &self.inner.particles.fy)
+        xy_array(py, &self.inner.particles().fx, &self.inner.particles().fy)
     }
 
     #[getter]
     fn angular_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.particles.w.clone().into_pyarray(py)
+        self.inner.particles().w.clone().into_pyarray(py)
     }
 
     #[getter]
     fn rotations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.particles.theta.clone().into_pyarray(py)
+        self.inner.particles().theta.clone().into_pyarray(py)
     }
 
     #[getter]
     fn moments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.particles.moment.clone().into_pyarray(py)
+        self.inner.particles().moment.clone().into_pyarray(py)
     }
 
     #[getter]
     fn radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.particles.r.clone().into_pyarray(py)
+        self.inner.particles().r.clone().into_pyarray(py)
     }
 
     #[getter]
     fn masses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        self.inner.particles.m.clone().into_pyarray(py)
+        self.inner.particles().m.clone().into_pyarray(py)
     }
 
     #[getter]
     fn groups<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
-        self.inner.particles.group.clone().into_pyarray(py)
+        self.inner.particles().group.clone().into_pyarray(py)
     }
 
     fn set_velocities(&mut self, velocities: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
@@ -409,20 +409,20 @@ impl PyWorld {
     /// Force of the particles on each wall at the last step (N/m), shape (W, 2).
     #[getter]
     fn wall_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let v: Vec<[f64; 2]> = self.inner.walls.iter().map(|w| w.force).collect();
+        let v: Vec<[f64; 2]> = self.inner.walls().iter().map(|w| w.force).collect();
         pairs_array(py, &v)
     }
 
     /// Wall displacements since creation (m), shape (W, 2).
     #[getter]
     fn wall_displacements<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let v: Vec<[f64; 2]> = self.inner.walls.iter().map(|w| w.displacement).collect();
+        let v: Vec<[f64; 2]> = self.inner.walls().iter().map(|w| w.displacement).collect();
         pairs_array(py, &v)
     }
 
     #[getter]
     fn wall_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let v: Vec<[f64; 2]> = self.inner.walls.iter().map(|w| w.velocity).collect();
+        let v: Vec<[f64; 2]> = self.inner.walls().iter().map(|w| w.velocity).collect();
         pairs_array(py, &v)
     }
 
@@ -575,11 +575,11 @@ impl PyWorld {
     fn __repr__(&self) -> String {
         format!(
             "World({} particles, {} walls, {} laws, step {}, t = {:.6e} s)",
-            self.inner.particles.len(),
-            self.inner.walls.len(),
-            self.inner.laws.len(),
-            self.inner.step,
-            self.inner.time
+            self.inner.particles().len(),
+            self.inner.walls().len(),
+            self.inner.laws().len(),
+            self.inner.step(),
+            self.inner.time()
         )
     }
 }

@@ -39,24 +39,24 @@ mod walls;
 
 #[derive(Serialize, Deserialize)]
 pub struct World {
-    pub particles: Particles,
-    pub walls: Vec<Wall>,
-    pub servos: Vec<Servo>,
-    pub laws: Vec<Law>,
-    pub law_names: Vec<String>,
-    pub assign: AssignRule,
+    pub(crate) particles: Particles,
+    pub(crate) walls: Vec<Wall>,
+    pub(crate) servos: Vec<Servo>,
+    pub(crate) laws: Vec<Law>,
+    pub(crate) law_names: Vec<String>,
+    pub(crate) assign: AssignRule,
     /// Joints and each particle's recorded side of them (joint-side checking).
-    pub joints: Joints,
+    pub(crate) joints: Joints,
     /// Particle-particle candidate contacts.
-    pub pp: ContactList,
+    pub(crate) pp: ContactList,
     /// Particle-wall candidate contacts.
-    pub pw: ContactList,
-    pub params: Params,
-    pub time: f64,
-    pub step: u64,
+    pub(crate) pw: ContactList,
+    pub(crate) params: Params,
+    pub(crate) time: f64,
+    pub(crate) step: u64,
     /// Current time step (s).
-    pub dt: f64,
-    pub energy: EnergyTally,
+    pub(crate) dt: f64,
+    pub(crate) energy: EnergyTally,
     /// Largest squared particle displacement since the last list build.
     pub(crate) max_disp2: f64,
     /// Wall displacements at the last list build.
@@ -64,13 +64,13 @@ pub struct World {
     /// Set by any change that invalidates the candidate lists.
     pub(crate) dirty: bool,
     /// Number of neighbour-list builds so far (for diagnostics and benchmarks).
-    pub rebuilds: u64,
+    pub(crate) rebuilds: u64,
     /// Active contacts at the last step (particle-particle, particle-wall).
-    pub active: [usize; 2],
+    pub(crate) active: [usize; 2],
     /// Every bond failure so far, in the order they happened.
-    pub cracks: Vec<Crack>,
+    pub(crate) cracks: Vec<Crack>,
     /// Bonds installed so far by [`World::install_bonds`].
-    pub bonds_installed: u64,
+    pub(crate) bonds_installed: u64,
     threads: usize,
     /// Whether any particle has an applied load; refreshed at the start of each cycle.
     #[serde(skip)]
@@ -115,6 +115,95 @@ impl World {
             pair_bufs: Vec::new(),
             pool: None,
         })
+    }
+
+    /// The discs' arrays, read-only; the checked setters above and beside change them.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// The discs' arrays, unchecked: for tests and experiments that set a state by hand (a
+    /// single velocity component, a NaN to see the blow-up guard trip). Call
+    /// [`World::invalidate`] after moving discs or changing radii.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
+    }
+
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+
+    pub fn servos(&self) -> &[Servo] {
+        &self.servos
+    }
+
+    /// The defined laws, in definition order (a contact's law index points here).
+    pub fn laws(&self) -> &[Law] {
+        &self.laws
+    }
+
+    /// The laws' names, in the order of [`World::laws`].
+    pub fn law_names(&self) -> &[String] {
+        &self.law_names
+    }
+
+    /// Joints and each particle's recorded side of them.
+    pub fn joints(&self) -> &Joints {
+        &self.joints
+    }
+
+    /// Particle-particle candidate contacts.
+    pub fn pp(&self) -> &ContactList {
+        &self.pp
+    }
+
+    /// Particle-wall candidate contacts (body a is the wall).
+    pub fn pw(&self) -> &ContactList {
+        &self.pw
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps run so far.
+    pub fn step(&self) -> u64 {
+        self.step
+    }
+
+    /// Time step of the last step (s); 0 before the first cycle under the automatic step.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The energy terms accumulated so far.
+    pub fn energy(&self) -> &EnergyTally {
+        &self.energy
+    }
+
+    /// Neighbour-list builds so far.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Active contacts at the last step (particle-particle, particle-wall).
+    pub fn active(&self) -> [usize; 2] {
+        self.active
+    }
+
+    /// Every bond failure so far, in the order they happened.
+    pub fn cracks(&self) -> &[Crack] {
+        &self.cracks
+    }
+
+    /// Bonds installed so far by [`World::install_bonds`].
+    pub fn bonds_installed(&self) -> u64 {
+        self.bonds_installed
     }
 
     pub fn threads(&self) -> usize {

@@ -103,10 +103,10 @@ pub fn block(theta_deg: f64, psi_deg: f64) -> Block {
         .unwrap();
     for (i, &gi) in g.iter().enumerate() {
         if gi == 0 {
-            w.particles.fixity[i] = fix::X | fix::Y | fix::ROT;
+            w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
         } else {
-            w.particles.ax[i] = -F_EACH * n[0];
-            w.particles.ay[i] = -F_EACH * n[1];
+            w.particles_mut().ax[i] = -F_EACH * n[0];
+            w.particles_mut().ay[i] = -F_EACH * n[1];
         }
     }
     assert_eq!(w.install_bonds("rock", 1e-9).unwrap(), 28); // 18 along the rows, 10 across
@@ -122,15 +122,15 @@ pub fn block(theta_deg: f64, psi_deg: f64) -> Block {
 impl Block {
     pub fn sample(&self) -> Sample {
         let w = &self.w;
-        let p = &w.particles;
+        let p = w.particles();
         let mut f = [0.0, 0.0];
-        for c in 0..w.pp.len() {
-            if w.pp.law[c] != self.joint_law {
+        for c in 0..w.pp().len() {
+            if w.pp().law[c] != self.joint_law {
                 continue;
             }
-            let [a, _] = w.pp.ids[c];
+            let [a, _] = w.pp().ids[c];
             let side = if p.group[a as usize] == 1 { 0 } else { 1 };
-            let h = w.pp.out[c].half(side).f;
+            let h = w.pp().out[c].half(side).f;
             f[0] += h[0];
             f[1] += h[1];
         }
@@ -160,10 +160,10 @@ impl Block {
     /// Every contact between the two bodies is a smooth joint.
     pub fn only_joints_across(&self) -> bool {
         let w = &self.w;
-        let g = &w.particles.group;
-        (0..w.pp.len()).all(|c| {
-            let [a, b] = w.pp.ids[c];
-            g[a as usize] == g[b as usize] || w.pp.law[c] == self.joint_law
+        let g = &w.particles().group;
+        (0..w.pp().len()).all(|c| {
+            let [a, b] = w.pp().ids[c];
+            g[a as usize] == g[b as usize] || w.pp().law[c] == self.joint_law
         })
     }
 }

@@ -68,8 +68,8 @@ pub fn packing_world(nx: usize, ny: usize, seed: u64, prm: Params, fric: f64) ->
     add_box(&mut w, nx as f64 * 2e-3, ny as f64 * 2e-3, "wall");
     let mut rng = Pcg64::seed_from_u64(seed + 1);
     for i in 0..n {
-        w.particles.vx[i] = rng.random_range(-0.05..0.05);
-        w.particles.vy[i] = rng.random_range(-0.05..0.05);
+        w.particles_mut().vx[i] = rng.random_range(-0.05..0.05);
+        w.particles_mut().vy[i] = rng.random_range(-0.05..0.05);
     }
     w
 }
