@@ -1,14 +1,18 @@
 //! The force pass's batch path: a chunk of particle pairs that all use one linear law, or one
 //! parallel bond law, without dashpots (the usual specimen) goes `LANES` contacts at a time
-//! through the law's batch form (contact/law/linear_lanes.rs, parallel_bond_lanes.rs), which
+//! through the law's batch form (contact/law/linear/lanes.rs, parallel_bond/lanes.rs), which
 //! gives the scalar kernel's results bit for bit. One driver serves both: gather the lanes,
 //! compute them, and scatter them in contact order, sending the lanes the batch form does not
 //! cover to the scalar kernel, so the statistics are summed exactly as the scalar loop sums
 //! them.
 
 use super::{pair_kernel, Bodies, ForceStats, PairChunk};
-use crate::contact::law::linear_lanes::{self, LaneIn, LaneOut, LaneParams, PairKin, LANES};
-use crate::contact::law::parallel_bond_lanes::{self, BondIn, BondOut, BondParams};
+use crate::contact::law::linear::lanes::{
+    self as linear_lanes, LaneIn, LaneOut, LaneParams, PairKin, LANES,
+};
+use crate::contact::law::parallel_bond::lanes::{
+    self as parallel_bond_lanes, BondIn, BondOut, BondParams,
+};
 use crate::contact::store::ContactOut;
 use crate::contact::{ContactLaw, ContactState, LinearLaw, ParallelBondLaw};
 use crate::isa::{self, Isa};

@@ -2,8 +2,8 @@
 //! bodies' current kinematics and written into the contact's own output slot; the integrator
 //! then gathers them per particle in a fixed order. No contact writes to a particle.
 
-use crate::contact::law::linear_lanes::LaneParams;
-use crate::contact::law::parallel_bond_lanes::BondParams;
+use crate::contact::law::linear::lanes::LaneParams;
+use crate::contact::law::parallel_bond::lanes::BondParams;
 use crate::contact::store::{ContactList, ContactOut};
 use crate::contact::{with_law, ContactLaw, ContactState, FailureInfo, Geometry, Law};
 use crate::par::map_chunks2;

@@ -1,8 +1,6 @@
-//! One contact law per file, and the batch forms of the linear law and the parallel bond for the
-//! force pass (`*_lanes.rs`), which give their results bit for bit.
+//! One contact law per folder: its scalar form in `mod.rs` and, where the force pass has one, its
+//! batch form in `lanes.rs`, which gives the scalar form's results bit for bit.
 
 pub mod linear;
-pub mod linear_lanes;
 pub mod parallel_bond;
-pub mod parallel_bond_lanes;
 pub mod smooth_joint;

@@ -24,6 +24,8 @@
 //! tensile strength; compression raises tau_c). A broken bond loses its force, moment and
 //! stiffness at once and the contact goes on as the linear law (residual friction).
 
+pub mod lanes;
+
 use serde::{Deserialize, Serialize};
 
 use crate::contact::interface::{

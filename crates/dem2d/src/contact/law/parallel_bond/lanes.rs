@@ -1,13 +1,13 @@
-//! The linear parallel bond (parallel_bond.rs) for several particle-pair contacts at once: a
+//! The linear parallel bond (`mod.rs` beside this file) for several particle-pair contacts at once: a
 //! chunk of bonded rock, whose linear part has no dashpots. Each lane does exactly the IEEE
 //! operations of `ParallelBondLaw::force` and the force pass's pair kernel, in the same order,
-//! so the same bits (linear_lanes.rs explains the approach and shares the geometry).
+//! so the same bits (linear/lanes.rs explains the approach and shares the geometry).
 //!
 //! Lanes left to the scalar kernel: a bond that breaks this step (the crack is logged there,
 //! and the bond's box is dropped), besides the linear batch's irregular geometries.
 
-use super::linear_lanes::{geometry, linear_part, LaneParams, Outs, PairKin, LANES};
-use super::parallel_bond::ParallelBondLaw;
+use super::ParallelBondLaw;
+use crate::contact::law::linear::lanes::{geometry, linear_part, LaneParams, Outs, PairKin, LANES};
 
 type L = [f64; LANES];
 

@@ -10,6 +10,8 @@
 //! current tangent t = (-n_y, n_x); in 2D that is the same as rotating the stored shear vector
 //! with the contact normal.
 
+pub mod lanes;
+
 use serde::{Deserialize, Serialize};
 
 use crate::contact::interface::{read_params, ContactLaw, Geometry, LawOutput, Pair};

@@ -1,4 +1,4 @@
-//! The linear law (linear.rs) for several particle-pair contacts at once: the force pass's
+//! The linear law (`mod.rs` beside this file) for several particle-pair contacts at once: the force pass's
 //! common case, a chunk of contacts that all use one linear law without dashpots.
 //!
 //! Each lane performs exactly the IEEE operations of `LinearLaw::force` and of the force pass's
