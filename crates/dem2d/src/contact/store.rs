@@ -9,7 +9,8 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{ContactState, Law, LinearState};
+use crate::contact::law::linear::LinearState;
+use crate::contact::laws::{ContactState, Law};
 use crate::par::{filled, map_chunks2, map_items, split_spans};
 
 /// What one contact does to one of its bodies this step: force (N/m) and moment (N m/m),

@@ -14,7 +14,7 @@ use crate::contact::law::parallel_bond::lanes::{
     self as parallel_bond_lanes, BondIn, BondOut, BondParams,
 };
 use crate::contact::store::ContactOut;
-use crate::contact::{ContactLaw, ContactState, LinearLaw, ParallelBondLaw};
+use crate::contact::{ContactState, LawState, LinearLaw, ParallelBondLaw};
 use crate::isa::{self, Isa};
 
 impl Bodies<'_> {
@@ -30,11 +30,10 @@ impl Bodies<'_> {
 
 /// A law's batch form, as the batch loop drives it.
 pub(super) trait LaneLaw {
-    type Law: ContactLaw;
+    type Law: LawState;
     type In: Default;
     type Out: Default;
     fn law(&self) -> &Self::Law;
-    fn state(x: &mut ContactState) -> Option<&mut <Self::Law as ContactLaw>::State>;
     /// Put lane `i`'s contact state into `inp`; false for a state of another law.
     fn load(x: &ContactState, i: usize, inp: &mut Self::In) -> bool;
     fn kin(inp: &mut Self::In) -> &mut PairKin;
@@ -72,13 +71,6 @@ impl LaneLaw for LinearLanes<'_> {
     type Out = LaneOut;
     fn law(&self) -> &LinearLaw {
         self.law
-    }
-    #[inline(always)]
-    fn state(x: &mut ContactState) -> Option<&mut <LinearLaw as ContactLaw>::State> {
-        match x {
-            ContactState::Linear(x) => Some(x),
-            _ => None,
-        }
     }
     #[inline(always)]
     fn load(x: &ContactState, i: usize, inp: &mut LaneIn) -> bool {
@@ -132,13 +124,6 @@ impl LaneLaw for BondLanes<'_> {
     type Out = BondOut;
     fn law(&self) -> &ParallelBondLaw {
         self.law
-    }
-    #[inline(always)]
-    fn state(x: &mut ContactState) -> Option<&mut <ParallelBondLaw as ContactLaw>::State> {
-        match x {
-            ContactState::ParallelBond(x) => Some(x),
-            _ => None,
-        }
     }
     #[inline(always)]
     fn load(x: &ContactState, i: usize, inp: &mut BondIn) -> bool {
@@ -241,7 +226,7 @@ impl PairChunk<'_> {
     ) {
         let scalar = |k: usize, x: &mut ContactState, o: &mut ContactOut, s: &mut ForceStats| match (
             self.pair(k),
-            B::state(x),
+            B::Law::state_mut(x),
         ) {
             (Some(pair), Some(x)) => pair_kernel(b.law(), x, &pair, o, s),
             _ => *o = ContactOut::default(),
@@ -433,7 +418,7 @@ mod tests {
             let mut out = vec![ContactOut::default(); st.len()];
             let mut s = ForceStats::default();
             match variant {
-                0 => chunk.uniform(b.law(), &mut st, &mut out, &mut s, B::state),
+                0 => chunk.uniform(b.law(), &mut st, &mut out, &mut s),
                 1 => chunk.lanes(b, &mut st, &mut out, &mut s),
                 #[cfg(target_arch = "x86_64")]
                 3 if std::arch::is_x86_feature_detected!("avx2") => {

@@ -5,7 +5,9 @@
 use crate::contact::law::linear::lanes::LaneParams;
 use crate::contact::law::parallel_bond::lanes::BondParams;
 use crate::contact::store::{ContactList, ContactOut};
-use crate::contact::{with_law, ContactLaw, ContactState, FailureInfo, Geometry, Law};
+use crate::contact::{
+    with_each_law, with_law, ContactLaw, ContactState, FailureInfo, Geometry, Law, LawState,
+};
 use crate::par::map_chunks2;
 use crate::particles::Particles;
 use crate::walls::Wall;
@@ -110,18 +112,7 @@ pub fn particle_pairs(
                 };
                 chunk.lanes(&b, st, out, &mut s)
             }
-            Some(Law::Linear(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
-                ContactState::Linear(x) => Some(x),
-                _ => None,
-            }),
-            Some(Law::ParallelBond(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
-                ContactState::ParallelBond(x) => Some(x),
-                _ => None,
-            }),
-            Some(Law::SmoothJoint(l)) => chunk.uniform(l, st, out, &mut s, |x| match x {
-                ContactState::SmoothJoint(x) => Some(x),
-                _ => None,
-            }),
+            Some(l) => with_each_law!(l, |l| chunk.uniform(l, st, out, &mut s)),
             None => chunk.mixed(laws, law, st, out, &mut s),
         }
         s
@@ -157,20 +148,18 @@ impl PairChunk<'_> {
         })
     }
 
-    /// A chunk whose contacts all have law `l`; `state_of` picks the law's state out of a
-    /// contact's (None, leaving the contact inert, only for a corrupt checkpoint's mismatch,
-    /// which check_consistency rejects).
+    /// A chunk whose contacts all have law `l` (a contact whose state is of another law, only a
+    /// corrupt checkpoint's mismatch, which check_consistency rejects, is left inert).
     #[inline(always)]
-    fn uniform<L: ContactLaw>(
+    fn uniform<L: LawState>(
         &self,
         l: &L,
         st: &mut [ContactState],
         out: &mut [ContactOut],
         s: &mut ForceStats,
-        state_of: impl Fn(&mut ContactState) -> Option<&mut L::State>,
     ) {
         for (k, (x, o)) in st.iter_mut().zip(out.iter_mut()).enumerate() {
-            match (self.pair(k), state_of(x)) {
+            match (self.pair(k), L::state_mut(x)) {
                 (Some(pair), Some(x)) => pair_kernel(l, x, &pair, o, s),
                 _ => *o = ContactOut::default(),
             }

@@ -1,0 +1,178 @@
+//! The table of contact laws. Every law the engine knows is one row of the [`laws!`] call at the
+//! bottom of this file: its kind name (what `define_law` and Python call it), its variant name,
+//! its law type and the type its contacts' state has inside [`ContactState`]. The macro writes
+//! from the table what is otherwise written once per law: the [`Law`] and [`ContactState`]
+//! enums, [`LAW_KINDS`], building a law from its kind name and parameters, picking a law's state
+//! out of a contact's ([`LawState`]), and the `with_law!` / `with_each_law!` dispatches the force
+//! pass and the world use. Everything else a law does is a method of its [`ContactLaw`] impl in
+//! its folder under `law/`.
+//!
+//! The order of the rows is the order of the enums' variants, which the checkpoint format
+//! records: a new law goes at the end.
+
+use serde::{Deserialize, Serialize};
+
+use crate::contact::interface::{ContactLaw, Pair};
+use crate::contact::law::linear::{LinearLaw, LinearState};
+use crate::contact::law::parallel_bond::{ParallelBondLaw, ParallelBondState};
+use crate::contact::law::smooth_joint::{SmoothJointLaw, SmoothJointState};
+use crate::error::{Error, Result};
+
+/// A law's own state inside a contact's [`ContactState`]: written by [`laws!`] for every row.
+pub trait LawState: ContactLaw {
+    /// The state of this law's kind in `s`; None for a state of another law (only a corrupt
+    /// checkpoint has one, which `check_consistency` rejects).
+    fn state_mut(s: &mut ContactState) -> Option<&mut Self::State>;
+}
+
+/// Writes the law table's code from its rows (`"kind" => Variant(LawType, StateType)`); see the
+/// module header. The inner arm receives a `$` token so that it can define macros of its own.
+macro_rules! laws {
+    ($($kind:literal => $variant:ident($law:ty, $state:ty)),+ $(,)?) => {
+        laws!(@with [$] $($kind => $variant($law, $state)),+);
+    };
+    (@with [$d:tt] $($kind:literal => $variant:ident($law:ty, $state:ty)),+) => {
+        /// Every contact law the engine knows, with its parameters.
+        #[derive(Clone, Debug, Serialize, Deserialize)]
+        pub enum Law {
+            $($variant($law),)+
+        }
+
+        /// The persistent state of one contact; the variant matches the contact's [`Law`].
+        #[derive(Clone, Debug, Serialize, Deserialize)]
+        pub enum ContactState {
+            $($variant($state),)+
+        }
+
+        /// Names accepted by [`Law::from_params`].
+        pub const LAW_KINDS: &[&str] = &[$($kind),+];
+
+        impl Law {
+            /// Build a law from its kind name and named parameters (SI units).
+            pub fn from_params(kind: &str, params: &[(String, f64)]) -> Result<Law> {
+                match kind {
+                    $($kind => Ok(Law::$variant(<$law>::from_params(params)?)),)+
+                    _ => Err(Error::UnknownLaw(kind.to_string(), LAW_KINDS.join(", "))),
+                }
+            }
+
+            /// Whether `s` is a state of this law's kind.
+            pub fn owns(&self, s: &ContactState) -> bool {
+                matches!((self, s), $((Law::$variant(_), ContactState::$variant(_)))|+)
+            }
+
+            pub fn kind(&self) -> &'static str {
+                match self {
+                    $(Law::$variant(_) => $kind,)+
+                }
+            }
+
+            #[inline]
+            pub fn new_state(&self, pair: Pair) -> ContactState {
+                match self {
+                    $(Law::$variant(l) => ContactState::$variant(l.new_state(pair).into()),)+
+                }
+            }
+        }
+
+        $(
+            impl LawState for $law {
+                #[inline(always)]
+                fn state_mut(s: &mut ContactState) -> Option<&mut <$law as ContactLaw>::State> {
+                    match s {
+                        ContactState::$variant(x) => Some(x),
+                        #[allow(unreachable_patterns)]
+                        _ => None,
+                    }
+                }
+            }
+        )+
+
+        /// Run `$body` with `$l` bound to the concrete law and `$s` to its state, for a (law,
+        /// state) pair of the same family: one match serves every dispatch, here and in the
+        /// force pass. A state of another law can only come from a corrupt checkpoint, which
+        /// check_consistency rejects; `$otherwise` keeps such a contact inert rather than panic.
+        macro_rules! with_law {
+            ($d law:expr, $d state:expr, |$d l:ident, $d s:ident| $d body:expr, $d otherwise:expr) => {
+                match ($d law, $d state) {
+                    $((
+                        $crate::contact::laws::Law::$variant($d l),
+                        $crate::contact::laws::ContactState::$variant($d s),
+                    ) => $d body,)+
+                    _ => $d otherwise,
+                }
+            };
+        }
+        pub(crate) use with_law;
+
+        /// Run `$body` with `$l` bound to the concrete law of `$law` (a `&Law` or `&mut Law`).
+        macro_rules! with_each_law {
+            ($d law:expr, |$d l:ident| $d body:expr) => {
+                match $d law {
+                    $($crate::contact::laws::Law::$variant($d l) => $d body,)+
+                }
+            };
+        }
+        pub(crate) use with_each_law;
+    };
+}
+
+laws! {
+    "linear" => Linear(LinearLaw, LinearState),
+    "linear_pbond" => ParallelBond(ParallelBondLaw, ParallelBondState),
+    // Boxed (48 bytes): joint contacts are a small share of any specimen, and unboxed the state
+    // would make every contact's slot, the linear and bonded ones included, 56 bytes instead of
+    // 48 (the parallel bond's 40 plus the tag).
+    "smooth_joint" => SmoothJoint(SmoothJointLaw, Box<SmoothJointState>),
+}
+
+impl Law {
+    /// The state of a new contact across a joint whose normal, oriented from a's side into
+    /// b's, is `nj`, and whose section is `scale` times the law's own (the joint's factor).
+    /// Only smooth-joint laws use them.
+    #[inline]
+    pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> ContactState {
+        match self {
+            Law::SmoothJoint(l) => {
+                ContactState::SmoothJoint(Box::new(l.new_joint_state(pair, nj, scale)))
+            }
+            _ => self.new_state(pair),
+        }
+    }
+
+    /// Whether contacts of this law may overlap deeply by design (smooth joints let discs pass
+    /// through each other), so the blow-up guard must not judge them by their overlap.
+    #[inline]
+    pub fn allows_overlap(&self) -> bool {
+        with_each_law!(self, |l| l.allows_overlap())
+    }
+
+    #[inline]
+    pub fn stiffness(&self, s: &ContactState) -> (f64, f64) {
+        with_law!(self, s, |l, st| l.stiffness(st), (0.0, 0.0))
+    }
+
+    pub fn strain_energy(&self, s: &ContactState) -> f64 {
+        with_law!(self, s, |l, st| l.strain_energy(st), 0.0)
+    }
+
+    #[inline]
+    pub fn active(&self, s: &ContactState) -> bool {
+        with_law!(self, s, |l, st| l.active(st), false)
+    }
+
+    pub fn normal_shear(&self, s: &ContactState) -> (f64, f64) {
+        with_law!(self, s, |l, st| l.normal_shear(st), (0.0, 0.0))
+    }
+
+    /// Whether a contact must be kept while its bodies are apart (bonded contacts).
+    #[inline]
+    pub fn persistent(&self, s: &ContactState) -> bool {
+        with_law!(self, s, |l, st| l.persistent(st), false)
+    }
+
+    #[inline]
+    pub fn rotational_stiffness(&self, s: &ContactState) -> f64 {
+        with_law!(self, s, |l, st| l.rotational_stiffness(st), 0.0)
+    }
+}
