@@ -114,7 +114,7 @@ impl Joints {
         }
         for j in &self.list {
             validate_polyline(&j.points)?;
-            if !matches!(laws.get(j.law as usize), Some(Law::SmoothJoint(_))) {
+            if !laws.get(j.law as usize).is_some_and(Law::joins) {
                 return Err(Error::invalid("joints", "a joint refers to a missing law"));
             }
             if !(j.section_scale.is_finite() && j.section_scale > 0.0) {

@@ -85,7 +85,7 @@ pub enum Pair {
     Wall { r: f64 },
 }
 
-/// One family of contact laws. Each law lives in its own file under `law/`.
+/// One family of contact laws. Each law lives in its own folder under `law/`.
 pub trait ContactLaw {
     type State;
     /// The state of a contact that has just been created between these bodies.
@@ -123,6 +123,53 @@ pub trait ContactLaw {
     fn active(&self, s: &Self::State) -> bool;
     /// Normal and shear force magnitudes in the contact frame (compression positive), for output.
     fn normal_shear(&self, s: &Self::State) -> (f64, f64);
+}
+
+/// What a law may do beyond one contact's force, each with a default that does nothing: the
+/// world calls these rather than asking which law it has. A law that needs none of them
+/// implements the trait with an empty body.
+pub trait LawHooks: ContactLaw {
+    /// Whether `World::install_bonds` may bond this law's contacts.
+    const BONDS: bool = false;
+    /// Whether a joint (`World::add_joint`) may use this law for its contacts.
+    const JOINTS: bool = false;
+
+    /// Bond a particle-pair contact between discs of radii `ra`, `rb` whose centres are `dx`,
+    /// `dy` = x_b - x_a apart; false, changing nothing, if it is bonded already.
+    fn install_bond(&self, _s: &mut Self::State, _ra: f64, _rb: f64, _dx: f64, _dy: f64) -> bool {
+        false
+    }
+
+    /// Whether the contact holds an intact bond (the bond counts).
+    fn bonded(&self, _s: &Self::State) -> bool {
+        false
+    }
+
+    /// The state of a new contact across a joint whose normal, oriented from a's side into b's,
+    /// is `nj`, and whose section is `scale` times the law's own (the joint's factor).
+    fn new_joint_state(&self, pair: Pair, _nj: [f64; 2], _scale: f64) -> Self::State {
+        self.new_state(pair)
+    }
+
+    /// An error if a particle-wall contact cannot use this law; `name` is the law's name.
+    fn check_wall_use(&self, _name: &str) -> Result<()> {
+        Ok(())
+    }
+
+    /// Whether the law wants [`LawHooks::after_force_pass`]: asked for every law at every step,
+    /// so it must be cheap.
+    fn after_force_pass_wanted(&self) -> bool {
+        false
+    }
+
+    /// After each force pass, the states of the law's particle-particle contacts in list
+    /// order (so that whatever it sums does not depend on the thread count); the law may
+    /// update its own parameters from them for the next pass.
+    fn after_force_pass<'a>(&mut self, _states: impl Iterator<Item = &'a Self::State>)
+    where
+        Self::State: 'a,
+    {
+    }
 }
 
 /// Read named parameters into a law's fields. `spec` lists (name, slot); unknown names are an

@@ -12,17 +12,18 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::interface::{ContactLaw, Pair};
+use crate::contact::interface::{ContactLaw, LawHooks, Pair};
 use crate::contact::law::linear::{LinearLaw, LinearState};
 use crate::contact::law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 use crate::contact::law::smooth_joint::{SmoothJointLaw, SmoothJointState};
 use crate::error::{Error, Result};
 
 /// A law's own state inside a contact's [`ContactState`]: written by [`laws!`] for every row.
-pub trait LawState: ContactLaw {
+pub trait LawState: LawHooks {
     /// The state of this law's kind in `s`; None for a state of another law (only a corrupt
     /// checkpoint has one, which `check_consistency` rejects).
     fn state_mut(s: &mut ContactState) -> Option<&mut Self::State>;
+    fn state(s: &ContactState) -> Option<&Self::State>;
 }
 
 /// Writes the law table's code from its rows (`"kind" => Variant(LawType, StateType)`); see the
@@ -73,12 +74,63 @@ macro_rules! laws {
                     $(Law::$variant(l) => ContactState::$variant(l.new_state(pair).into()),)+
                 }
             }
+
+            /// The state of a new contact across a joint whose normal, oriented from a's side
+            /// into b's, is `nj`, and whose section is `scale` times the law's own (the joint's
+            /// factor); see [`LawHooks::new_joint_state`].
+            #[inline]
+            pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> ContactState {
+                match self {
+                    $(Law::$variant(l) => {
+                        ContactState::$variant(l.new_joint_state(pair, nj, scale).into())
+                    })+
+                }
+            }
+
+            /// The kinds whose contacts `World::install_bonds` may bond, in table order.
+            pub fn bond_kinds() -> Vec<&'static str> {
+                [$((<$law as LawHooks>::BONDS, $kind)),+]
+                    .into_iter()
+                    .filter_map(|(on, kind)| on.then_some(kind))
+                    .collect()
+            }
+
+            /// The kinds a joint may use, in table order.
+            pub fn joint_kinds() -> Vec<&'static str> {
+                [$((<$law as LawHooks>::JOINTS, $kind)),+]
+                    .into_iter()
+                    .filter_map(|(on, kind)| on.then_some(kind))
+                    .collect()
+            }
+
+            /// Whether `World::install_bonds` may bond this law's contacts.
+            pub fn bonds(&self) -> bool {
+                match self {
+                    $(Law::$variant(_) => <$law as LawHooks>::BONDS,)+
+                }
+            }
+
+            /// Whether a joint may use this law.
+            pub fn joins(&self) -> bool {
+                match self {
+                    $(Law::$variant(_) => <$law as LawHooks>::JOINTS,)+
+                }
+            }
         }
 
         $(
             impl LawState for $law {
                 #[inline(always)]
                 fn state_mut(s: &mut ContactState) -> Option<&mut <$law as ContactLaw>::State> {
+                    match s {
+                        ContactState::$variant(x) => Some(x),
+                        #[allow(unreachable_patterns)]
+                        _ => None,
+                    }
+                }
+
+                #[inline(always)]
+                fn state(s: &ContactState) -> Option<&<$law as ContactLaw>::State> {
                     match s {
                         ContactState::$variant(x) => Some(x),
                         #[allow(unreachable_patterns)]
@@ -127,19 +179,6 @@ laws! {
 }
 
 impl Law {
-    /// The state of a new contact across a joint whose normal, oriented from a's side into
-    /// b's, is `nj`, and whose section is `scale` times the law's own (the joint's factor).
-    /// Only smooth-joint laws use them.
-    #[inline]
-    pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> ContactState {
-        match self {
-            Law::SmoothJoint(l) => {
-                ContactState::SmoothJoint(Box::new(l.new_joint_state(pair, nj, scale)))
-            }
-            _ => self.new_state(pair),
-        }
-    }
-
     /// Whether contacts of this law may overlap deeply by design (smooth joints let discs pass
     /// through each other), so the blow-up guard must not judge them by their overlap.
     #[inline]
@@ -174,5 +213,15 @@ impl Law {
     #[inline]
     pub fn rotational_stiffness(&self, s: &ContactState) -> f64 {
         with_law!(self, s, |l, st| l.rotational_stiffness(st), 0.0)
+    }
+
+    /// Whether the contact holds an intact bond.
+    pub fn bonded(&self, s: &ContactState) -> bool {
+        with_law!(self, s, |l, st| l.bonded(st), false)
+    }
+
+    /// An error if a particle-wall contact cannot use this law (named `name`).
+    pub fn check_wall_use(&self, name: &str) -> Result<()> {
+        with_each_law!(self, |l| l.check_wall_use(name))
     }
 }

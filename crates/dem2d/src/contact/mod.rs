@@ -14,7 +14,7 @@ pub mod law;
 pub mod laws;
 pub mod store;
 
-pub use interface::{ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair};
+pub use interface::{ContactLaw, CrackMode, FailureInfo, Geometry, LawHooks, LawOutput, Pair};
 pub use law::linear::{LinearLaw, LinearState};
 pub use law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 pub use law::smooth_joint::{SmoothJointLaw, SmoothJointState};

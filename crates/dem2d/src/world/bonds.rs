@@ -3,7 +3,7 @@
 //! form later.
 
 use super::World;
-use crate::contact::{ContactState, Law, Pair};
+use crate::contact::{with_law, Law, LawHooks};
 use crate::error::{finite, Error, Result};
 
 impl World {
@@ -15,15 +15,13 @@ impl World {
     pub fn install_bonds(&mut self, law_name: &str, gap_tolerance: f64) -> Result<usize> {
         finite("gap_tolerance", gap_tolerance)?;
         let l = self.law_index(law_name)?;
-        if !matches!(
-            self.laws[l as usize],
-            Law::ParallelBond(_) | Law::SmoothJoint(_)
-        ) {
+        if !self.laws[l as usize].bonds() {
             return Err(Error::invalid(
                 format!("law {law_name:?}"),
                 format!(
-                    "is a {} law; bonds need a linear_pbond or smooth_joint law",
-                    self.laws[l as usize].kind()
+                    "is a {} law; bonds need a {} law",
+                    self.laws[l as usize].kind(),
+                    Law::bond_kinds().join(" or ")
                 ),
             ));
         }
@@ -48,23 +46,16 @@ impl World {
             if gap > gap_tolerance {
                 continue;
             }
-            match (&self.laws[l as usize], &mut self.pp.state[c]) {
-                (Law::ParallelBond(law), ContactState::ParallelBond(s)) if s.bond.is_none() => {
-                    let pair = Pair::Particles {
-                        ra: p.r[a],
-                        rb: p.r[b],
-                    };
-                    s.bond = Some(Box::new(law.new_bond(pair)));
-                    count += 1;
-                }
-                // A bonded smooth joint starts from its current forces, as a new bond would.
-                (Law::SmoothJoint(law), ContactState::SmoothJoint(s)) if !s.bonded => {
-                    law.rebase_for_bond(s, p.r[a], p.r[b], dx, dy);
-                    s.bonded = true;
-                    count += 1;
-                }
-                _ => {}
-            }
+            // A contact already bonded is left as it is (and not counted).
+            let (ra, rb) = (p.r[a], p.r[b]);
+            let law = &self.laws[l as usize];
+            let bonded = with_law!(
+                law,
+                &mut self.pp.state[c],
+                |law, s| law.install_bond(s, ra, rb, dx, dy),
+                false
+            );
+            count += bonded as usize;
         }
         self.bonds_installed += count as u64;
         // Bonds stiffen the contacts: the next step rebuilds and so recomputes the time step.
@@ -74,15 +65,9 @@ impl World {
 
     /// (intact, installed): bonds intact now and bonds ever installed, for crack percentages.
     pub fn bond_counts(&self) -> (usize, u64) {
-        let intact = self
-            .pp
-            .state
-            .iter()
-            .filter(|s| match s {
-                ContactState::ParallelBond(b) => b.bonded(),
-                ContactState::SmoothJoint(j) => j.bonded,
-                _ => false,
-            })
+        let list = &self.pp;
+        let intact = (0..list.len())
+            .filter(|&c| self.laws[list.law[c] as usize].bonded(&list.state[c]))
             .count();
         (intact, self.bonds_installed)
     }

@@ -13,12 +13,13 @@ impl World {
     pub fn add_joint(&mut self, polyline: &[[f64; 2]], law_name: &str) -> Result<usize> {
         validate_polyline(polyline)?;
         let l = self.law_index(law_name)?;
-        if !matches!(self.laws[l as usize], Law::SmoothJoint(_)) {
+        if !self.laws[l as usize].joins() {
             return Err(Error::invalid(
                 format!("law {law_name:?}"),
                 format!(
-                    "is a {} law; a joint needs a smooth_joint law",
-                    self.laws[l as usize].kind()
+                    "is a {} law; a joint needs a {} law",
+                    self.laws[l as usize].kind(),
+                    Law::joint_kinds().join(" or ")
                 ),
             ));
         }

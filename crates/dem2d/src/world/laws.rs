@@ -58,24 +58,7 @@ impl World {
     }
 }
 
-/// Refuse a law that a wall contact cannot use: a smooth joint's mobilised start and geometric
-/// closure both read the second disc of the pair, which a wall contact does not have.
+/// Refuse a law that a wall contact cannot use (the law says which, and why).
 pub(super) fn check_wall_law(name: &str, law: &Law) -> Result<()> {
-    if let Law::SmoothJoint(sj) = law {
-        if sj.mobilised {
-            return Err(Error::invalid(
-                format!("wall law {name}"),
-                "is a smooth joint with the mobilised start (sj_mob = 1), which needs a \
-                 pair's lateral window across the joint; a wall contact has none",
-            ));
-        }
-        if sj.geometric {
-            return Err(Error::invalid(
-                format!("wall law {name}"),
-                "is a smooth joint with geometric closure (sj_geom = 1), which needs two \
-                 discs' extents along the joint normal; a wall has none",
-            ));
-        }
-    }
-    Ok(())
+    law.check_wall_use(name)
 }

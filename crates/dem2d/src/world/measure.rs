@@ -23,7 +23,6 @@
 use std::f64::consts::PI;
 
 use super::World;
-use crate::contact::ContactState;
 use crate::error::{finite, positive, Error, Result};
 use crate::geometry::{contact_point, normal_at};
 use crate::par::map_items;
@@ -121,7 +120,8 @@ impl World {
             s.force[1] += f[1];
             let own = list.law[c] == jt.law;
             let own_frame = own && (sides[a] ^ sides[b]).trailing_zeros() as usize == joint;
-            if let (true, ContactState::SmoothJoint(_)) = (own_frame, st) {
+            // An active contact's state is its law's, so this is a joint law's contact.
+            if own_frame && law.joins() {
                 // The law's force on b is Fn n_ab + Fs t_ab with n_ab into b's side and t_ab =
                 // (-n_y, n_x). Seen from side 2 (n2 = +-n_ab), the force there is Fn n2 + Fs t2,
                 // and the polyline direction is (n2_y, -n2_x) = -t2, whichever body is on side 2.

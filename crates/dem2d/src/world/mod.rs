@@ -2,8 +2,8 @@
 //! time-step loop. This file holds the type and its constructor; the files beside it hold the
 //! rest of its methods, one concern each: set-up of particles (`particles.rs`), laws
 //! (`laws.rs`), walls and servos (`walls.rs`), joints (`joints.rs`) and bonds (`bonds.rs`); the
-//! loop (`step.rs`, with the list rebuild in `rebuild.rs`), the crack log (`cracks.rs`), the
-//! smooth joint's mobilisation (`mobilisation.rs`), quasi-static steering (`equilibrium.rs`);
+//! loop (`step.rs`, with the list rebuild in `rebuild.rs`), the crack log (`cracks.rs`), what
+//! the laws do after each force pass (`after_pass.rs`), quasi-static steering (`equilibrium.rs`);
 //! reading results (`output.rs`, `measure.rs`) and checkpoints (`checkpoint.rs`).
 
 use serde::{Deserialize, Serialize};
@@ -21,6 +21,7 @@ use crate::walls::Wall;
 use params::Params;
 use tally::EnergyTally;
 
+mod after_pass;
 mod bonds;
 pub mod checkpoint;
 mod cracks;
@@ -28,7 +29,6 @@ mod equilibrium;
 mod joints;
 mod laws;
 pub mod measure;
-mod mobilisation;
 pub mod output;
 pub mod params;
 mod particles;

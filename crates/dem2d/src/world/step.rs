@@ -167,9 +167,9 @@ impl World {
             || forces::particle_walls(pw, p, walls, laws, dt, guard, par),
         );
         self.active = [s1.active, s2.active];
-        // The smooth joint's mobilised start: each such law's mean mobilisation for the next pass
-        // (returns at once when no law has it on).
-        self.update_mobilisation();
+        // The laws' own work on the pass's results (the smooth joint's mobilised start: its mean
+        // mobilisation for the next pass); one look at each law when none has any.
+        self.after_force_pass();
         self.log_cracks(&s1.failures);
         if s1.max_overlap_ratio > guard {
             let [a, b] = self.pp.ids[s1.worst_contact];

@@ -14,7 +14,7 @@ pub mod lanes;
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::interface::{read_params, ContactLaw, Geometry, LawOutput, Pair};
+use crate::contact::interface::{read_params, ContactLaw, Geometry, LawHooks, LawOutput, Pair};
 use crate::error::{Error, Result};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -242,3 +242,5 @@ impl ContactLaw for LinearLaw {
         (s.fn_, s.fs)
     }
 }
+
+impl LawHooks for LinearLaw {}

@@ -29,7 +29,7 @@ pub mod lanes;
 use serde::{Deserialize, Serialize};
 
 use crate::contact::interface::{
-    read_params, ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair,
+    read_params, ContactLaw, CrackMode, FailureInfo, Geometry, LawHooks, LawOutput, Pair,
 };
 use crate::contact::law::linear::{self, LinearLaw, LinearState};
 use crate::error::{Error, Result};
@@ -357,5 +357,23 @@ impl ContactLaw for ParallelBondLaw {
             Some(b) => (fn_ + b.fn_b, fs + b.fs_b),
             None => (fn_, fs),
         }
+    }
+}
+
+/// Bonds are installed once, on the contacts that exist when the specimen is ready
+/// (docs/models/parallel_bond.md), with zero force and moment.
+impl LawHooks for ParallelBondLaw {
+    const BONDS: bool = true;
+
+    fn install_bond(&self, s: &mut ParallelBondState, ra: f64, rb: f64, _: f64, _: f64) -> bool {
+        if s.bond.is_some() {
+            return false;
+        }
+        s.bond = Some(Box::new(self.new_bond(Pair::Particles { ra, rb })));
+        true
+    }
+
+    fn bonded(&self, s: &ParallelBondState) -> bool {
+        s.bonded()
     }
 }

@@ -6,7 +6,7 @@
 //! its window keeps at least the joint's mean mobilisation m times its friction limit:
 //!   Fs >= m mu Fn (along sign(m)),  m = sum(Fs) / sum(mu Fn), clipped to [-1, 1],
 //! summed over the law's loaded unbonded contacts at the previous force pass
-//! (`world/mobilisation.rs`; Fs is the force on the side-2 body along the joint's own tangent
+//! (`hooks.rs`; Fs is the force on the side-2 body along the joint's own tangent
 //! whichever body is a, so the sum needs no sign fix). The entry half: the pair's lateral offset
 //! (x_b - x_a) . t_j has the sign of m, i.e. the joint's slip (which Fs resists) carries the pair
 //! towards the centre of its window, where its share of the joint (its normal force) grows. A start

@@ -36,11 +36,12 @@
 //!
 //! The law is split by concern: the closure curves and the geometric closure (`closure.rs`), the
 //! geometric mode's creation ramp (`ramp.rs`), the mobilised start (`mobilised.rs`), and the force
-//! update with its bond failure and energy bookkeeping (`force.rs`); this file holds the law's
-//! parameters and state.
+//! update with its bond failure and energy bookkeeping (`force.rs`), and what the world asks of
+//! the law beyond one contact (`hooks.rs`); this file holds the law's parameters and state.
 
 mod closure;
 mod force;
+mod hooks;
 mod mobilised;
 mod ramp;
 
@@ -75,7 +76,7 @@ pub struct SmoothJointLaw {
     #[serde(default)]
     pub mobilised: bool,
     /// The law's mean mobilisation m in [-1, 1] at the last force pass (state, not a parameter:
-    /// `World::update_mobilisation` sets it after each pass, and it is checkpointed with the law).
+    /// its `after_force_pass` hook sets it after each pass, and it is checkpointed with the law).
     #[serde(default)]
     pub mob: f64,
     tan_psi: f64,
