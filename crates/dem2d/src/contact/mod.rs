@@ -8,6 +8,7 @@
 //! Laws are gathered in the [`Law`] enum and their states in [`ContactState`], both written from
 //! the table; dispatch is a `match`, with no allocation per contact.
 
+pub mod adjacency;
 pub mod assign;
 pub mod interface;
 pub mod law;

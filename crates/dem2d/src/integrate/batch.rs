@@ -9,7 +9,7 @@
 //! scalar loop (callgrind, AVX2) and 3-5% faster steps at 10k and 50k discs.
 
 use super::{damp, IntegrateStats, Rows, StepParams};
-use crate::contact::store::Gather;
+use crate::contact::adjacency::Gather;
 use crate::isa::{self, Isa};
 use crate::particles::fix;
 
@@ -224,7 +224,8 @@ impl Batch {
 mod tests {
     use super::super::{parts, store_resultants};
     use super::*;
-    use crate::contact::store::{Adjacency, ContactList, ContactOut};
+    use crate::contact::adjacency::Adjacency;
+    use crate::contact::store::{ContactList, ContactOut};
     use crate::contact::{ContactState, LinearState};
     use crate::particles::Particles;
     use rand::{Rng, SeedableRng};

@@ -5,7 +5,8 @@
 //! rotation. Local damping (Cundall 1987): F_d = -alpha |F| sign(v) per degree of freedom, with
 //! v the latest (mid-step) velocity.
 
-use crate::contact::store::{Adjacency, ContactOut, Gather};
+use crate::contact::adjacency::{Adjacency, Gather};
+use crate::contact::store::ContactOut;
 use crate::par::{map_items, split_mut};
 use crate::particles::{fix, Particles};
 

@@ -8,8 +8,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::adjacency::Adjacency;
 use crate::contact::assign::AssignRule;
-use crate::contact::store::{Adjacency, ContactList};
+use crate::contact::store::ContactList;
 use crate::contact::Law;
 use crate::cracks::Crack;
 use crate::error::{Error, Result};

@@ -4,7 +4,8 @@
 
 use super::params::TimeStep;
 use super::World;
-use crate::contact::store::{Adjacency, ContactList, MergePart};
+use crate::contact::adjacency::Adjacency;
+use crate::contact::store::{ContactList, MergePart};
 use crate::contact::{Law, Pair};
 use crate::error::{Error, Result};
 use crate::grid::Grid;

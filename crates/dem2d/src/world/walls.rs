@@ -2,7 +2,7 @@
 
 use super::laws::check_wall_law;
 use super::World;
-use crate::contact::store::Adjacency;
+use crate::contact::adjacency::Adjacency;
 use crate::error::{finite, Error, Result};
 use crate::servo::{NormalMode, Servo};
 use crate::walls::Wall;
