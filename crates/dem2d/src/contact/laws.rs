@@ -225,3 +225,52 @@ impl Law {
         with_each_law!(self, |l| l.check_wall_use(name))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law(kind: &str, params: &[(&str, f64)]) -> Law {
+        let p: Vec<(String, f64)> = params.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+        Law::from_params(kind, &p).unwrap()
+    }
+
+    /// The table's lists, which the bindings export and the error messages quote.
+    #[test]
+    fn the_table_names_every_law_once_in_order() {
+        assert_eq!(LAW_KINDS, ["linear", "linear_pbond", "smooth_joint"]);
+        assert_eq!(Law::bond_kinds(), ["linear_pbond", "smooth_joint"]);
+        assert_eq!(Law::joint_kinds(), ["smooth_joint"]);
+        let e = Law::from_params("hertz", &[]).unwrap_err().to_string();
+        assert!(e.contains("\"hertz\"") && e.contains("linear, linear_pbond, smooth_joint"));
+    }
+
+    #[test]
+    fn each_law_makes_and_owns_its_own_states() {
+        let laws = [
+            law("linear", &[("kn", 1e6)]),
+            law(
+                "linear_pbond",
+                &[
+                    ("kn", 1e6),
+                    ("pb_kn", 1e12),
+                    ("pb_ten", 1.0),
+                    ("pb_coh", 1.0),
+                ],
+            ),
+            law("smooth_joint", &[("sj_kn", 1e12)]),
+        ];
+        let pair = Pair::Particles { ra: 1e-3, rb: 1e-3 };
+        for (i, l) in laws.iter().enumerate() {
+            assert_eq!(l.kind(), LAW_KINDS[i]);
+            for (j, other) in laws.iter().enumerate() {
+                assert_eq!(l.owns(&other.new_state(pair)), i == j);
+                assert_eq!(
+                    l.owns(&other.new_joint_state(pair, [0.0, 1.0], 1.0)),
+                    i == j
+                );
+            }
+            assert_eq!((l.bonds(), l.joins()), (i > 0, i == 2));
+        }
+    }
+}

@@ -11,6 +11,8 @@
 //! with the contact normal.
 
 pub mod lanes;
+#[cfg(test)]
+mod tests;
 
 use serde::{Deserialize, Serialize};
 

@@ -25,6 +25,8 @@
 //! stiffness at once and the contact goes on as the linear law (residual friction).
 
 pub mod lanes;
+#[cfg(test)]
+mod tests;
 
 use serde::{Deserialize, Serialize};
 

@@ -44,6 +44,8 @@ mod force;
 mod hooks;
 mod mobilised;
 mod ramp;
+#[cfg(test)]
+mod tests;
 
 use serde::{Deserialize, Serialize};
 
