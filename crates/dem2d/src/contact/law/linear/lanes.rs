@@ -174,20 +174,7 @@ pub fn linear_part(
     // Tangent t = (-n_y, n_x).
     let (n, t) = (g.n, [-g.n[1], g.n[0]]);
     let vt = g.dv[0] * t[0] + g.dv[1] * t[1];
-    let fn_el = kn * g.overlap;
-    let fs_trial = fs - ks * vt * p.dt;
-    let limit = p.fric * fn_el;
-    let slip = fs_trial.abs() > limit;
-    let fs_new = if slip {
-        limit.copysign(fs_trial)
-    } else {
-        fs_trial
-    };
-    let friction = if slip && ks > 0.0 {
-        limit * (fs_trial.abs() - limit) / ks
-    } else {
-        0.0
-    };
+    let (fs_new, fn_el, friction) = super::elastic_step(kn, ks, fs, p.fric, g.overlap, vt, p.dt);
     let f = [fn_el * n[0] + fs_new * t[0], fn_el * n[1] + fs_new * t[1]];
     (f, fs_new, fn_el, friction)
 }

@@ -152,6 +152,39 @@ impl LinearLaw {
     }
 }
 
+/// The dashpot-free step of a touching contact (overlap > 0), which `force` and the batch form
+/// (`lanes.rs`) both call, so that the two give the same bits by construction: the elastic
+/// normal force kn u_n and the shear force after its increment -ks v_t dt, limited by Coulomb
+/// friction on the elastic normal force, with the friction work of the slip. Returns (Fs, Fn,
+/// friction work).
+#[inline(always)]
+pub(crate) fn elastic_step(
+    kn: f64,
+    ks: f64,
+    fs: f64,
+    fric: f64,
+    overlap: f64,
+    vt: f64,
+    dt: f64,
+) -> (f64, f64, f64) {
+    let fn_el = kn * overlap;
+    let fs_trial = fs - ks * vt * dt;
+    let limit = fric * fn_el;
+    let slip = fs_trial.abs() > limit;
+    let fs_new = if slip {
+        limit.copysign(fs_trial)
+    } else {
+        fs_trial
+    };
+    // Work of the friction force over the slip displacement (|Fs*| - limit) / ks.
+    let friction = if slip && ks > 0.0 {
+        limit * (fs_trial.abs() - limit) / ks
+    } else {
+        0.0
+    };
+    (fs_new, fn_el, friction)
+}
+
 impl ContactLaw for LinearLaw {
     type State = LinearState;
 
@@ -175,22 +208,10 @@ impl ContactLaw for LinearLaw {
         let t = g.t();
         let vn = g.dv[0] * n[0] + g.dv[1] * n[1]; // < 0 when closing
         let vt = g.dv[0] * t[0] + g.dv[1] * t[1];
-        let fn_el = s.kn * g.overlap;
         let mut out = LawOutput::default();
-
-        // Shear: incremental, limited by Coulomb friction on the elastic normal force.
-        let fs_trial = s.fs - s.ks * vt * g.dt;
-        let limit = self.fric * fn_el;
-        if fs_trial.abs() > limit {
-            let fs_new = limit.copysign(fs_trial);
-            if s.ks > 0.0 {
-                // Work of the friction force over the slip displacement (|Fs*| - limit) / ks.
-                out.friction = limit * (fs_trial.abs() - limit) / s.ks;
-            }
-            s.fs = fs_new;
-        } else {
-            s.fs = fs_trial;
-        }
+        let (fs, fn_el, friction) = elastic_step(s.kn, s.ks, s.fs, self.fric, g.overlap, vt, g.dt);
+        s.fs = fs;
+        out.friction = friction;
 
         // Dashpots: forces opposing the relative velocity; the normal one may not pull.
         let mut fn_total = fn_el;

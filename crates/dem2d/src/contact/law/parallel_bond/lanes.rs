@@ -6,7 +6,7 @@
 //! Lanes left to the scalar kernel: a bond that breaks this step (the crack is logged there,
 //! and the bond's box is dropped), besides the linear batch's irregular geometries.
 
-use super::ParallelBondLaw;
+use super::{area_inertia, bond_step, rim_stresses, shear_strength, ParallelBondLaw};
 use crate::contact::law::linear::lanes::{geometry, linear_part, LaneParams, Outs, PairKin, LANES};
 
 type L = [f64; LANES];
@@ -83,15 +83,12 @@ pub fn compute(p: &LaneParams, b: &BondParams, i: &BondIn, o: &mut BondOut) {
         let vn = g.dv[0] * n[0] + g.dv[1] * n[1];
         let vt = g.dv[0] * t[0] + g.dv[1] * t[1];
         let r = i.radius[k];
-        let (a, inertia) = (2.0 * r, 2.0 / 3.0 * r * r * r);
-        let fn_b = i.fn_b[k] - i.kn_b[k] * a * vn * p.dt;
-        let fs_b = i.fs_b[k] - i.ks_b[k] * a * vt * p.dt;
-        let m_b = i.m_b[k] - i.kn_b[k] * inertia * g.dw * p.dt;
+        let ai = area_inertia(r);
+        let bond = [i.fn_b[k], i.fs_b[k], i.m_b[k]];
+        let [fn_b, fs_b, m_b] = bond_step(bond, i.kn_b[k], i.ks_b[k], ai, vn, vt, g.dw, p.dt);
         // ParallelBondLaw::failure: does the bond hold?
-        let mean_tension = -fn_b / a;
-        let sigma = mean_tension + b.mcf * m_b.abs() * r / inertia;
-        let tau = fs_b.abs() / a;
-        let tau_c = b.coh - mean_tension.min(b.ten) * b.tan_fa;
+        let (mean_tension, sigma, tau) = rim_stresses([fn_b, fs_b, m_b], r, ai, b.mcf);
+        let tau_c = shear_strength(b.coh, b.ten, b.tan_fa, mean_tension);
         let tension = sigma >= b.ten;
         let holds = !tension && tau < tau_c;
         let f = if bonded {

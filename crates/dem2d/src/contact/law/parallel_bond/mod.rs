@@ -103,9 +103,60 @@ impl Bond {
     /// Bond area A = 2 R t and second moment I = (2/3) R^3 t, t = 1 m.
     #[inline]
     pub fn area_inertia(&self) -> (f64, f64) {
-        let r = self.radius;
-        (2.0 * r, 2.0 / 3.0 * r * r * r)
+        area_inertia(self.radius)
     }
+}
+
+// What follows is the bond's arithmetic, which `force` and `failure` here and the batch form
+// (`lanes.rs`) all call, so that the two forms give the same bits by construction.
+
+/// Area A = 2 R t and second moment I = (2/3) R^3 t (t = 1 m) of a bond of radius `r`.
+#[inline(always)]
+pub(crate) fn area_inertia(r: f64) -> (f64, f64) {
+    (2.0 * r, 2.0 / 3.0 * r * r * r)
+}
+
+/// The bond's normal force, shear force and moment after one step of relative motion (normal
+/// and tangential velocity `vn`, `vt`, relative angular velocity `dw`), for bond stiffnesses
+/// per area `kn_b`, `ks_b` and the bond's area and second moment `a`, `i`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn bond_step(
+    [fn_b, fs_b, m_b]: [f64; 3],
+    kn_b: f64,
+    ks_b: f64,
+    (a, i): (f64, f64),
+    vn: f64,
+    vt: f64,
+    dw: f64,
+    dt: f64,
+) -> [f64; 3] {
+    [
+        fn_b - kn_b * a * vn * dt,
+        fs_b - ks_b * a * vt * dt,
+        m_b - kn_b * i * dw * dt,
+    ]
+}
+
+/// The rim stresses of a bond (file header): mean tension -Fn / A, the largest rim tension
+/// sigma (with the moment's share `mcf`) and the shear stress |Fs| / A.
+#[inline(always)]
+pub(crate) fn rim_stresses(
+    [fn_b, fs_b, m_b]: [f64; 3],
+    r: f64,
+    (a, i): (f64, f64),
+    mcf: f64,
+) -> (f64, f64, f64) {
+    let mean_tension = -fn_b / a;
+    let sigma = mean_tension + mcf * m_b.abs() * r / i;
+    let tau = fs_b.abs() / a;
+    (mean_tension, sigma, tau)
+}
+
+/// The Coulomb shear strength c - min(mean tension, sigma_c) tan(phi).
+#[inline(always)]
+pub(crate) fn shear_strength(coh: f64, ten: f64, tan_fa: f64, mean_tension: f64) -> f64 {
+    coh - mean_tension.min(ten) * tan_fa
 }
 
 impl ParallelBondState {
@@ -256,13 +307,13 @@ impl ParallelBondLaw {
     #[inline]
     fn failure(&self, s: &Bond) -> Option<FailureInfo> {
         let (a, i) = s.area_inertia();
-        let mean_tension = -s.fn_b / a;
-        let sigma = mean_tension + self.pb_mcf * s.m_b.abs() * s.radius / i;
-        let tau = s.fs_b.abs() / a;
+        let (mean_tension, sigma, tau) =
+            rim_stresses([s.fn_b, s.fs_b, s.m_b], s.radius, (a, i), self.pb_mcf);
         let mode = if sigma >= self.pb_ten {
             CrackMode::Tension
         } else {
-            let tau_c = self.pb_coh - mean_tension.min(self.pb_ten) * self.pb_fa.to_radians().tan();
+            let tan_fa = self.pb_fa.to_radians().tan();
+            let tau_c = shear_strength(self.pb_coh, self.pb_ten, tan_fa, mean_tension);
             if tau < tau_c {
                 return None;
             }
@@ -299,10 +350,16 @@ impl ContactLaw for ParallelBondLaw {
         let t = g.t();
         let vn = g.dv[0] * n[0] + g.dv[1] * n[1]; // > 0 when separating
         let vt = g.dv[0] * t[0] + g.dv[1] * t[1];
-        let (a, i) = b.area_inertia();
-        b.fn_b -= b.kn_b * a * vn * g.dt;
-        b.fs_b -= b.ks_b * a * vt * g.dt;
-        b.m_b -= b.kn_b * i * g.dw * g.dt;
+        [b.fn_b, b.fs_b, b.m_b] = bond_step(
+            [b.fn_b, b.fs_b, b.m_b],
+            b.kn_b,
+            b.ks_b,
+            b.area_inertia(),
+            vn,
+            vt,
+            g.dw,
+            g.dt,
+        );
         if let Some(f) = self.failure(b) {
             s.bond = None; // force, moment and stiffness vanish; the linear part goes on
             out.failed = Some(f);
