@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::pairs_array;
-use crate::errors::invalid;
+use crate::errors::to_py;
 
 /// Active particle-particle (or particle-wall) contacts as columns.
 pub fn contacts_dict<'py>(py: Python<'py>, w: &World, walls: bool) -> PyResult<Bound<'py, PyDict>> {
@@ -29,10 +29,7 @@ pub fn contacts_dict<'py>(py: Python<'py>, w: &World, walls: bool) -> PyResult<B
 
 /// One servo's state at its last update.
 pub fn servo_dict<'py>(py: Python<'py>, w: &World, servo: usize) -> PyResult<Bound<'py, PyDict>> {
-    let s = w
-        .servos()
-        .get(servo)
-        .ok_or_else(|| invalid(format!("servo index {servo} out of range")))?;
+    let s = w.servo(servo).map_err(to_py)?;
     let d = PyDict::new(py);
     d.set_item("measured_stress", s.measured)?;
     d.set_item("target_stress", s.target)?;

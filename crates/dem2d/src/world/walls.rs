@@ -144,6 +144,13 @@ impl World {
         })
     }
 
+    /// Servo `i`, for reading its state.
+    pub fn servo(&self, i: usize) -> Result<&Servo> {
+        self.servos
+            .get(i)
+            .ok_or_else(|| Error::Input(format!("servo index {i} out of range")))
+    }
+
     /// Set servo `i`'s target stress (Pa, compression positive, finite and >= 0).
     pub fn set_servo_target(&mut self, i: usize, target_stress: f64) -> Result<()> {
         if !(target_stress.is_finite() && target_stress >= 0.0) {
