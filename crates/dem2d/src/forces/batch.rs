@@ -14,7 +14,7 @@ use crate::contact::law::parallel_bond::lanes::{
     self as parallel_bond_lanes, BondIn, BondOut, BondParams,
 };
 use crate::contact::store::ContactOut;
-use crate::contact::{ContactState, LawState, LinearLaw, ParallelBondLaw};
+use crate::contact::{ContactLaw, ContactState, LawState, LinearLaw, ParallelBondLaw};
 use crate::isa::{self, Isa};
 
 impl Bodies<'_> {
@@ -40,8 +40,10 @@ pub(super) trait LaneLaw {
     fn compute(&self, inp: &Self::In, res: &mut Self::Out);
     /// Whether the batch form covers lane `i`; if so, [`LaneLaw::store`] writes it.
     fn fast(res: &Self::Out, i: usize) -> bool;
-    /// Write lane `i`'s state, output and statistics (its state is the one loaded).
+    /// Write lane `i`'s state, output and statistics (its state is the one loaded); whether
+    /// the contact is active is the law's to say, as in the scalar kernel.
     fn store(
+        &self,
         res: &Self::Out,
         i: usize,
         x: &mut ContactState,
@@ -96,6 +98,7 @@ impl LaneLaw for LinearLanes<'_> {
     }
     #[inline(always)]
     fn store(
+        &self,
         res: &LaneOut,
         i: usize,
         x: &mut ContactState,
@@ -106,7 +109,7 @@ impl LaneLaw for LinearLanes<'_> {
             (x.fs, x.fn_) = (res.fs[i], res.fn_[i]);
             *o = output(&res.out, i);
             s.friction += res.friction[i];
-            s.active += (x.fn_ > 0.0) as usize;
+            s.active += self.law.active(x) as usize;
         }
     }
 }
@@ -151,6 +154,7 @@ impl LaneLaw for BondLanes<'_> {
     }
     #[inline(always)]
     fn store(
+        &self,
         res: &BondOut,
         i: usize,
         x: &mut ContactState,
@@ -164,7 +168,7 @@ impl LaneLaw for BondLanes<'_> {
             }
             *o = output(&res.out, i);
             s.friction += res.friction[i];
-            s.active += (x.bond.is_some() || x.lin.fn_ > 0.0) as usize;
+            s.active += self.law.active(x) as usize;
         }
     }
 }
@@ -274,7 +278,7 @@ impl PairChunk<'_> {
             for i in 0..LANES {
                 let k = k0 + i;
                 if B::fast(&res, i) {
-                    B::store(&res, i, &mut st[k], &mut out[k], s);
+                    b.store(&res, i, &mut st[k], &mut out[k], s);
                 } else {
                     scalar(k, &mut st[k], &mut out[k], s);
                 }
