@@ -42,6 +42,40 @@ impl Geometry {
     }
 }
 
+/// A particle pair's lever arms from each centre to the contact point (the middle of the
+/// overlap, along the normal `n` from a to b) and the velocity of b's material point there
+/// relative to a's, from each disc's (vx, vy, w). The force pass's pair kernel and the batch
+/// forms both call it, so that their kinematics are the same bits by construction.
+#[inline(always)]
+pub(crate) fn pair_kinematics(
+    ra: f64,
+    rb: f64,
+    overlap: f64,
+    n: [f64; 2],
+    [vxa, vya, wa]: [f64; 3],
+    [vxb, vyb, wb]: [f64; 3],
+) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    let la = ra - 0.5 * overlap;
+    let lb = rb - 0.5 * overlap;
+    let ca = [la * n[0], la * n[1]];
+    let cb = [-lb * n[0], -lb * n[1]];
+    let dv = [
+        (vxb - wb * cb[1]) - (vxa - wa * ca[1]),
+        (vyb + wb * cb[0]) - (vya + wa * ca[0]),
+    ];
+    (ca, cb, dv)
+}
+
+/// The moments on a and on b of a force `f` on b (its opposite on a) applied at the contact
+/// point, with lever arms `ca`, `cb`, and a pure couple `couple` on b (its opposite on a).
+#[inline(always)]
+pub(crate) fn pair_moments(ca: [f64; 2], cb: [f64; 2], f: [f64; 2], couple: f64) -> [f64; 2] {
+    [
+        -(ca[0] * f[1] - ca[1] * f[0]) - couple,
+        (cb[0] * f[1] - cb[1] * f[0]) + couple,
+    ]
+}
+
 /// What a law returns: the force on body b (the force on a is its negative) and a pure couple
 /// on b (the couple on a is its negative), plus the energy it dissipated this step.
 #[derive(Clone, Copy, Debug, Default)]

@@ -2,6 +2,7 @@
 //! bodies' current kinematics and written into the contact's own output slot; the integrator
 //! then gathers them per particle in a fixed order. No contact writes to a particle.
 
+use crate::contact::interface::{pair_kinematics, pair_moments};
 use crate::contact::law::linear::lanes::LaneParams;
 use crate::contact::law::parallel_bond::lanes::BondParams;
 use crate::contact::store::{ContactList, ContactOut};
@@ -289,15 +290,8 @@ fn pair_kernel<L: ContactLaw>(
         [1.0, 0.0]
     };
     let overlap = sum - d;
-    let la = ra - 0.5 * overlap;
-    let lb = rb - 0.5 * overlap;
-    let ca = [la * n[0], la * n[1]];
-    let cb = [-lb * n[0], -lb * n[1]];
     let (wa, wb) = (pa.w, pb.w);
-    let dv = [
-        (pb.vx - wb * cb[1]) - (pa.vx - wa * ca[1]),
-        (pb.vy + wb * cb[0]) - (pa.vy + wa * ca[0]),
-    ];
+    let (ca, cb, dv) = pair_kinematics(ra, rb, overlap, n, [pa.vx, pa.vy, wa], [pb.vx, pb.vy, wb]);
     let g = Geometry {
         n,
         overlap,
@@ -317,7 +311,7 @@ fn pair_kernel<L: ContactLaw>(
     };
     *out = ContactOut {
         f,
-        m: [-cross(ca, o.f) - o.couple, cross(cb, o.f) + o.couple],
+        m: pair_moments(ca, cb, o.f, o.couple),
     };
     if let Some(f) = o.failed {
         s.failures.push((q.c, f));

@@ -14,6 +14,8 @@
 //! blow-up guard (which the statistics must record in contact order), and anything that is not
 //! a number. The caller sends those to the scalar kernel.
 
+use crate::contact::interface::{pair_kinematics, pair_moments};
+
 /// Contacts per batch: two AVX-512 registers of f64 per quantity (four AVX2 ones, eight SSE2
 /// ones). Two registers give the out-of-order core two independent chains through the square
 /// root and the divisions: at 50k discs, 8 lanes ran 19.6e6 particle-steps/s, 16 ran 20.6e6 and
@@ -74,8 +76,7 @@ impl Outs {
     pub fn set(&mut self, k: usize, g: &Geo, f: [f64; 2], couple: f64) {
         self.fx[k] = f[0];
         self.fy[k] = f[1];
-        self.ma[k] = -(g.ca[0] * f[1] - g.ca[1] * f[0]) - couple;
-        self.mb[k] = (g.cb[0] * f[1] - g.cb[1] * f[0]) + couple;
+        [self.ma[k], self.mb[k]] = pair_moments(g.ca, g.cb, f, couple);
     }
 
     /// Lane `k` carries nothing: +0.0 in every half, as an open contact's output.
@@ -139,11 +140,9 @@ pub fn geometry(i: &PairKin, k: usize) -> Geo {
     let d = d2.sqrt();
     let n = [dx / d, dy / d];
     let overlap = sum - d;
-    let la = ra - 0.5 * overlap;
-    let lb = rb - 0.5 * overlap;
-    let ca = [la * n[0], la * n[1]];
-    let cb = [-lb * n[0], -lb * n[1]];
     let (wa, wb) = (i.wa[k], i.wb[k]);
+    let va = [i.vxa[k], i.vya[k], wa];
+    let (ca, cb, dv) = pair_kinematics(ra, rb, overlap, n, va, [i.vxb[k], i.vyb[k], wb]);
     Geo {
         d2,
         sum,
@@ -152,10 +151,7 @@ pub fn geometry(i: &PairKin, k: usize) -> Geo {
         overlap,
         ca,
         cb,
-        dv: [
-            (i.vxb[k] - wb * cb[1]) - (i.vxa[k] - wa * ca[1]),
-            (i.vyb[k] + wb * cb[0]) - (i.vya[k] + wa * ca[0]),
-        ],
+        dv,
         dw: wb - wa,
         r_small: ra.min(rb),
     }
