@@ -185,6 +185,17 @@ pub trait LawHooks: ContactLaw {
         self.new_state(pair)
     }
 
+    /// A joint law's own section for a contact between discs of radii `ra`, `rb` (m^2 per
+    /// metre), before the joint's factor: what `World::normalize_joint_sections` scales. None
+    /// for a law without one.
+    fn natural_section(&self, _ra: f64, _rb: f64) -> Option<f64> {
+        None
+    }
+
+    /// Give a joint contact the section `area`, keeping its stresses (so its forces change by
+    /// the ratio of the sections).
+    fn set_section(&self, _s: &mut Self::State, _area: f64) {}
+
     /// An error if a particle-wall contact cannot use this law; `name` is the law's name.
     fn check_wall_use(&self, _name: &str) -> Result<()> {
         Ok(())

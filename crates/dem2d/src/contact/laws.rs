@@ -220,6 +220,16 @@ impl Law {
         with_law!(self, s, |l, st| l.bonded(st), false)
     }
 
+    /// A joint law's own section for a contact between discs of radii `ra`, `rb`.
+    pub fn natural_section(&self, ra: f64, rb: f64) -> Option<f64> {
+        with_each_law!(self, |l| l.natural_section(ra, rb))
+    }
+
+    /// Give a joint contact of this law the section `area` (a state of another law is left).
+    pub fn set_section(&self, s: &mut ContactState, area: f64) {
+        with_law!(self, s, |l, st| l.set_section(st, area), ())
+    }
+
     /// An error if a particle-wall contact cannot use this law (named `name`).
     pub fn check_wall_use(&self, name: &str) -> Result<()> {
         with_each_law!(self, |l| l.check_wall_use(name))

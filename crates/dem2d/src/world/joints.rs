@@ -2,7 +2,7 @@
 //! it are cut), normalising its sections, and joint-side checking (the rules are in `crate::joints`).
 
 use super::World;
-use crate::contact::{ContactLaw, ContactState, Law, Pair};
+use crate::contact::{Law, Pair};
 use crate::error::{Error, Result};
 use crate::geometry::{arc_length, side_of, validate_polyline};
 use crate::joints::{Joint, MAX_JOINTS};
@@ -78,9 +78,10 @@ impl World {
             ));
         };
         let l = jt.law;
-        let Law::SmoothJoint(law) = &self.laws[l as usize] else {
+        let law = &self.laws[l as usize];
+        if law.natural_section(1.0, 1.0).is_none() {
             return Err(Error::invalid("joints", "a joint refers to a missing law"));
-        };
+        }
         let length = arc_length(&jt.points);
         let p = &self.particles;
         let sides = &self.joints.sides;
@@ -95,14 +96,12 @@ impl World {
             .collect();
         let natural = |c: usize| {
             let [a, b] = self.pp.ids[c];
-            2.0 * law.sj_rmul * p.r[a as usize].min(p.r[b as usize])
+            let section = law.natural_section(p.r[a as usize], p.r[b as usize]);
+            section.unwrap_or(0.0) // Some for this law: checked above
         };
         let loaded: f64 = mine
             .iter()
-            .filter(|&&c| match &self.pp.state[c] {
-                ContactState::SmoothJoint(s) => law.active(s),
-                _ => false,
-            })
+            .filter(|&&c| law.active(&self.pp.state[c]))
             .map(|&c| natural(c))
             .sum();
         if loaded <= 0.0 {
@@ -115,10 +114,7 @@ impl World {
         let scale = length / loaded;
         for &c in &mine {
             let area = scale * natural(c);
-            if let ContactState::SmoothJoint(s) = &mut self.pp.state[c] {
-                s.fs *= area / s.area;
-                s.area = area;
-            }
+            law.set_section(&mut self.pp.state[c], area);
         }
         self.joints.list[joint].section_scale = scale;
         // The time step must see the new stiffnesses.

@@ -29,6 +29,16 @@ impl LawHooks for SmoothJointLaw {
         SmoothJointLaw::new_joint_state(self, pair, nj, scale)
     }
 
+    /// PFC's section 2 lambda min(r1, r2).
+    fn natural_section(&self, ra: f64, rb: f64) -> Option<f64> {
+        Some(2.0 * self.sj_rmul * ra.min(rb))
+    }
+
+    fn set_section(&self, s: &mut SmoothJointState, area: f64) {
+        s.fs *= area / s.area;
+        s.area = area;
+    }
+
     /// The mobilised start and the geometric closure both read the second disc of the pair,
     /// which a wall contact does not have.
     fn check_wall_use(&self, name: &str) -> Result<()> {

@@ -64,3 +64,12 @@ fn a_joint_is_bonded_once_and_is_a_joints_law() {
     assert!(l.bonded(&s) && l.persistent(&s));
     assert!(!l.install_bond(&mut s, 1e-3, 2e-3, 0.0, 3e-3));
 }
+
+#[test]
+fn a_new_section_keeps_the_shear_stress() {
+    let l = law(&[("sj_rmul", 0.5)]);
+    assert_eq!(l.natural_section(1e-3, 2e-3), Some(2.0 * 0.5 * 1e-3));
+    let mut s = state(1e-9, 0.4, false);
+    l.set_section(&mut s, 4e-3);
+    assert_eq!((s.area, s.fs), (4e-3, 0.4 * (4e-3 / 2e-3)));
+}
