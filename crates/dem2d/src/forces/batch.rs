@@ -6,7 +6,8 @@
 //! cover to the scalar kernel, so the statistics are summed exactly as the scalar loop sums
 //! them.
 
-use super::{pair_kernel, Bodies, ForceStats, PairChunk};
+use super::pair::{pair_kernel, Bodies, PairChunk};
+use super::stats::ForceStats;
 use crate::contact::law::linear::lanes::{
     self as linear_lanes, LaneIn, LaneOut, LaneParams, PairKin, LANES,
 };
