@@ -1,16 +1,21 @@
 //! The force pass's batch path: a chunk of particle pairs that all use one linear law, or one
 //! parallel bond law, without dashpots (the usual specimen) goes `LANES` contacts at a time
-//! through the law's batch form (contact/law/linear_lanes.rs, parallel_bond_lanes.rs), which
+//! through the law's batch form (contact/law/linear/lanes.rs, parallel_bond/lanes.rs), which
 //! gives the scalar kernel's results bit for bit. One driver serves both: gather the lanes,
 //! compute them, and scatter them in contact order, sending the lanes the batch form does not
 //! cover to the scalar kernel, so the statistics are summed exactly as the scalar loop sums
 //! them.
 
-use super::{pair_kernel, Bodies, ForceStats, PairChunk};
-use crate::contact::law::linear_lanes::{self, LaneIn, LaneOut, LaneParams, PairKin, LANES};
-use crate::contact::law::parallel_bond_lanes::{self, BondIn, BondOut, BondParams};
+use super::pair::{pair_kernel, Bodies, PairChunk};
+use super::stats::ForceStats;
+use crate::contact::law::linear::lanes::{
+    self as linear_lanes, LaneIn, LaneOut, LaneParams, PairKin, LANES,
+};
+use crate::contact::law::parallel_bond::lanes::{
+    self as parallel_bond_lanes, BondIn, BondOut, BondParams,
+};
 use crate::contact::store::ContactOut;
-use crate::contact::{ContactLaw, ContactState, LinearLaw, ParallelBondLaw};
+use crate::contact::{ContactLaw, ContactState, LawState, LinearLaw, ParallelBondLaw};
 use crate::isa::{self, Isa};
 
 impl Bodies<'_> {
@@ -26,19 +31,20 @@ impl Bodies<'_> {
 
 /// A law's batch form, as the batch loop drives it.
 pub(super) trait LaneLaw {
-    type Law: ContactLaw;
+    type Law: LawState;
     type In: Default;
     type Out: Default;
     fn law(&self) -> &Self::Law;
-    fn state(x: &mut ContactState) -> Option<&mut <Self::Law as ContactLaw>::State>;
     /// Put lane `i`'s contact state into `inp`; false for a state of another law.
     fn load(x: &ContactState, i: usize, inp: &mut Self::In) -> bool;
     fn kin(inp: &mut Self::In) -> &mut PairKin;
     fn compute(&self, inp: &Self::In, res: &mut Self::Out);
     /// Whether the batch form covers lane `i`; if so, [`LaneLaw::store`] writes it.
     fn fast(res: &Self::Out, i: usize) -> bool;
-    /// Write lane `i`'s state, output and statistics (its state is the one loaded).
+    /// Write lane `i`'s state, output and statistics (its state is the one loaded); whether
+    /// the contact is active is the law's to say, as in the scalar kernel.
     fn store(
+        &self,
         res: &Self::Out,
         i: usize,
         x: &mut ContactState,
@@ -70,13 +76,6 @@ impl LaneLaw for LinearLanes<'_> {
         self.law
     }
     #[inline(always)]
-    fn state(x: &mut ContactState) -> Option<&mut <LinearLaw as ContactLaw>::State> {
-        match x {
-            ContactState::Linear(x) => Some(x),
-            _ => None,
-        }
-    }
-    #[inline(always)]
     fn load(x: &ContactState, i: usize, inp: &mut LaneIn) -> bool {
         match x {
             ContactState::Linear(x) => {
@@ -100,6 +99,7 @@ impl LaneLaw for LinearLanes<'_> {
     }
     #[inline(always)]
     fn store(
+        &self,
         res: &LaneOut,
         i: usize,
         x: &mut ContactState,
@@ -110,7 +110,7 @@ impl LaneLaw for LinearLanes<'_> {
             (x.fs, x.fn_) = (res.fs[i], res.fn_[i]);
             *o = output(&res.out, i);
             s.friction += res.friction[i];
-            s.active += (x.fn_ > 0.0) as usize;
+            s.active += self.law.active(x) as usize;
         }
     }
 }
@@ -128,13 +128,6 @@ impl LaneLaw for BondLanes<'_> {
     type Out = BondOut;
     fn law(&self) -> &ParallelBondLaw {
         self.law
-    }
-    #[inline(always)]
-    fn state(x: &mut ContactState) -> Option<&mut <ParallelBondLaw as ContactLaw>::State> {
-        match x {
-            ContactState::ParallelBond(x) => Some(x),
-            _ => None,
-        }
     }
     #[inline(always)]
     fn load(x: &ContactState, i: usize, inp: &mut BondIn) -> bool {
@@ -162,6 +155,7 @@ impl LaneLaw for BondLanes<'_> {
     }
     #[inline(always)]
     fn store(
+        &self,
         res: &BondOut,
         i: usize,
         x: &mut ContactState,
@@ -175,7 +169,7 @@ impl LaneLaw for BondLanes<'_> {
             }
             *o = output(&res.out, i);
             s.friction += res.friction[i];
-            s.active += (x.bond.is_some() || x.lin.fn_ > 0.0) as usize;
+            s.active += self.law.active(x) as usize;
         }
     }
 }
@@ -237,7 +231,7 @@ impl PairChunk<'_> {
     ) {
         let scalar = |k: usize, x: &mut ContactState, o: &mut ContactOut, s: &mut ForceStats| match (
             self.pair(k),
-            B::state(x),
+            B::Law::state_mut(x),
         ) {
             (Some(pair), Some(x)) => pair_kernel(b.law(), x, &pair, o, s),
             _ => *o = ContactOut::default(),
@@ -285,7 +279,7 @@ impl PairChunk<'_> {
             for i in 0..LANES {
                 let k = k0 + i;
                 if B::fast(&res, i) {
-                    B::store(&res, i, &mut st[k], &mut out[k], s);
+                    b.store(&res, i, &mut st[k], &mut out[k], s);
                 } else {
                     scalar(k, &mut st[k], &mut out[k], s);
                 }
@@ -429,7 +423,7 @@ mod tests {
             let mut out = vec![ContactOut::default(); st.len()];
             let mut s = ForceStats::default();
             match variant {
-                0 => chunk.uniform(b.law(), &mut st, &mut out, &mut s, B::state),
+                0 => chunk.uniform(b.law(), &mut st, &mut out, &mut s),
                 1 => chunk.lanes(b, &mut st, &mut out, &mut s),
                 #[cfg(target_arch = "x86_64")]
                 3 if std::arch::is_x86_feature_detected!("avx2") => {
