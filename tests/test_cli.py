@@ -4,27 +4,16 @@ import subprocess
 import sys
 
 from jointlab import __version__
-from jointlab.cli import main
 
 
-def run(argv, capsys):
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as e:
-        code = e.code if isinstance(e.code, int) else 1
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
-def test_version(capsys):
-    code, out, _ = run(["--version"], capsys)
+def test_version(cli):
+    code, out, _ = cli(["--version"])
     assert code == 0 and out.strip() == f"jointlab {__version__}"
     assert __version__ != "0.0.0+unknown", "the installed package has a version"
 
 
-def test_unknown_command_exits_2(capsys):
-    code, out, err = run(["no-such-command"], capsys)
+def test_unknown_command_exits_2(cli):
+    code, out, err = cli(["no-such-command"])
     assert code == 2 and "Traceback" not in out + err
 
 

@@ -9,26 +9,14 @@ from pathlib import Path
 
 import pytest
 
-from jointlab.cli import main
 from jointlab.profiles import read_profile
 
 PYTHON_DIR = Path(__file__).resolve().parents[1] / "python"
 
 
-def run(argv, capsys):
-    """Run the CLI in-process; return (exit code, stdout, stderr)."""
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as e:
-        code = e.code if isinstance(e.code, int) else 1
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
-def test_generate_phv_and_estimate_json(tmp_path, capsys):
+def test_generate_phv_and_estimate_json(tmp_path, cli):
     path = tmp_path / "p.csv"
-    code, out, _ = run(
+    code, out, _ = cli(
         [
             "profile",
             "generate",
@@ -40,12 +28,11 @@ def test_generate_phv_and_estimate_json(tmp_path, capsys):
             "1",
             "--out",
             str(path),
-        ],
-        capsys,
+        ]
     )
     assert code == 0 and "401 points" in out
     assert len(read_profile(path)) == 401
-    code, out, _ = run(["profile", "estimate", str(path), "--json"], capsys)
+    code, out, _ = cli(["profile", "estimate", str(path), "--json"])
     assert code == 0
     d = json.loads(out)  # one JSON object and nothing else on stdout
     for key in (
@@ -66,16 +53,16 @@ def test_generate_phv_and_estimate_json(tmp_path, capsys):
     assert abs(d["jrc_phv"] - 16.8) < 2.0
 
 
-def test_same_seed_same_file(tmp_path, capsys):
+def test_same_seed_same_file(tmp_path, cli):
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
     for p in (a, b):
-        run(["profile", "generate", "--jrc", "10", "--seed", "4", "--out", str(p)], capsys)
+        cli(["profile", "generate", "--jrc", "10", "--seed", "4", "--out", str(p)])
     assert a.read_text() == b.read_text()
 
 
-def test_generate_sawtooth_dxf_and_estimate(tmp_path, capsys):
+def test_generate_sawtooth_dxf_and_estimate(tmp_path, cli):
     path = tmp_path / "s.dxf"
-    code, _, _ = run(
+    code, _, _ = cli(
         [
             "profile",
             "generate",
@@ -87,20 +74,19 @@ def test_generate_sawtooth_dxf_and_estimate(tmp_path, capsys):
             str(path),
             "--unit",
             "mm",
-        ],
-        capsys,
+        ]
     )
     assert code == 0
-    code, out, _ = run(["profile", "estimate", str(path), "--json"], capsys)
+    code, out, _ = cli(["profile", "estimate", str(path), "--json"])
     d = json.loads(out)
     assert d["z2"] == pytest.approx(math.tan(math.radians(20.0)), rel=1e-12)
     assert d["max_angle_deg"] == pytest.approx(20.0, abs=1e-9)
     assert d["length_m"] == pytest.approx(0.1)
 
 
-def test_generate_irregular_and_sinusoid(tmp_path, capsys):
+def test_generate_irregular_and_sinusoid(tmp_path, cli):
     p = tmp_path / "i.csv"
-    code, _, _ = run(
+    code, _, _ = cli(
         [
             "profile",
             "generate",
@@ -112,37 +98,35 @@ def test_generate_irregular_and_sinusoid(tmp_path, capsys):
             "60mm",
             "--out",
             str(p),
-        ],
-        capsys,
+        ]
     )
     assert code == 0
     angles = read_profile(p).segment_angles_deg
     assert angles[:6] == pytest.approx([10, -10, 20, -20, 30, -30], abs=1e-9)
     q = tmp_path / "s.csv"
-    code, _, _ = run(
-        ["profile", "generate", "--sine-amplitude", "1mm", "--wavelength", "20mm", "--out", str(q)],
-        capsys,
+    code, _, _ = cli(
+        ["profile", "generate", "--sine-amplitude", "1mm", "--wavelength", "20mm", "--out", str(q)]
     )
     assert code == 0 and read_profile(q).y.max() == pytest.approx(1e-3, rel=1e-3)
 
 
-def test_estimate_table(tmp_path, capsys):
+def test_estimate_table(tmp_path, cli):
     path = tmp_path / "p.csv"
-    run(["profile", "generate", "--jrc", "10", "--seed", "2", "--out", str(path)], capsys)
-    code, out, _ = run(["profile", "estimate", str(path)], capsys)
+    cli(["profile", "generate", "--jrc", "10", "--seed", "2", "--out", str(path)])
+    code, out, _ = cli(["profile", "estimate", str(path)])
     assert code == 0 and "JRC Tse & Cruden" in out and "Z2" in out
 
 
-def test_plot_writes_a_png(tmp_path, capsys):
+def test_plot_writes_a_png(tmp_path, cli):
     path = tmp_path / "p.csv"
-    run(["profile", "generate", "--jrc", "10", "--seed", "2", "--out", str(path)], capsys)
+    cli(["profile", "generate", "--jrc", "10", "--seed", "2", "--out", str(path)])
     png = tmp_path / "p.png"
-    code, _, _ = run(["profile", "plot", str(path), "--out", str(png)], capsys)
+    code, _, _ = cli(["profile", "plot", str(path), "--out", str(png)])
     assert code == 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_barton_table_and_json(capsys):
+def test_barton_table_and_json(cli):
     args = [
         "barton",
         "--jrc",
@@ -154,12 +138,12 @@ def test_barton_table_and_json(capsys):
         "--normal-stress",
         "0.4,1,2MPa",
     ]
-    code, out, _ = run(args, capsys)
+    code, out, _ = cli(args)
     assert code == 0
     # The soft gypsum joint study gives 0.572, 1.124, 1.884 MPa.
     for tau in ("0.5719", "1.1241", "1.8838"):
         assert tau in out
-    code, out, _ = run([*args, "--json"], capsys)
+    code, out, _ = cli([*args, "--json"])
     rows = json.loads(out)
     assert [r["normal_stress_pa"] for r in rows] == [4e5, 1e6, 2e6]
     # Same 0.5 % as the criterion test: the paper's values are rounded to 3 decimals.
@@ -275,8 +259,8 @@ def _bad_dxf(tmp_path):
         ),
     ],
 )
-def test_bad_input_exits_2_with_one_line(tmp_path, capsys, argv, fragment):
-    code, out, err = run(argv(tmp_path), capsys)
+def test_bad_input_exits_2_with_one_line(tmp_path, argv, fragment, cli):
+    code, out, err = cli(argv(tmp_path))
     assert code == 2
     assert "Traceback" not in err + out
     assert err.startswith("error:") and fragment in err
@@ -298,6 +282,6 @@ def test_subprocess_exit_code_and_no_traceback(tmp_path):
     assert "bad.csv line 4" in proc.stderr
 
 
-def test_missing_option_exits_2_without_traceback(capsys):
-    code, out, err = run(["barton", "--jrc", "16.8"], capsys)
+def test_missing_option_exits_2_without_traceback(cli):
+    code, out, err = cli(["barton", "--jrc", "16.8"])
     assert code == 2 and "Traceback" not in err + out

@@ -8,20 +8,9 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from jointlab.cli import main
 from jointlab.commands.schema import CONFIGS, config_schema
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-
-
-def run(argv, capsys):
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as e:
-        code = e.code if isinstance(e.code, int) else 1
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def kind_of(path: Path) -> str:
@@ -47,12 +36,12 @@ def test_the_schema_rejects_what_the_config_rejects():
     assert validator.is_valid({**data, "normal": {**data["normal"], "stress": "1.5e6 Pa"}})
 
 
-def test_command_prints_the_schema_and_refuses_an_unknown_test(tmp_path, capsys):
-    code, out, _ = run(["schema", "ucs"], capsys)
+def test_command_prints_the_schema_and_refuses_an_unknown_test(tmp_path, cli):
+    code, out, _ = cli(["schema", "ucs"])
     assert code == 0 and json.loads(out)["title"] == "jointlab ucs config"
-    code, out, _ = run(["schema", "closure", "--out", str(tmp_path / "closure.json")], capsys)
+    code, out, _ = cli(["schema", "closure", "--out", str(tmp_path / "closure.json")])
     assert code == 0 and json.loads((tmp_path / "closure.json").read_text())["properties"]
-    code, _, err = run(["schema", "triaxial"], capsys)
+    code, _, err = cli(["schema", "triaxial"])
     assert code == 2 and "unknown test 'triaxial'" in err and len(err.strip().splitlines()) == 1
-    code, _, err = run(["schema", "ucs", "--out", str(tmp_path / "no" / "x.json")], capsys)
+    code, _, err = cli(["schema", "ucs", "--out", str(tmp_path / "no" / "x.json")])
     assert code == 2 and "--out" in err and "Traceback" not in err

@@ -6,7 +6,6 @@ from pathlib import Path
 
 import pytest
 
-from jointlab.cli import main
 from jointlab.config import load_config
 from jointlab.lab.closure.run import ClosureConfig
 from jointlab.lab.platen.biaxial import BiaxialConfig
@@ -26,16 +25,6 @@ MODELS = {
 }
 
 
-def run(argv, capsys):
-    try:
-        main(argv)
-        code = 0
-    except SystemExit as e:
-        code = e.code if isinstance(e.code, int) else 1
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
 @pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)
 def test_examples_validate(path):
     kind = next(k for k in MODELS if k in path.stem)
@@ -43,29 +32,27 @@ def test_examples_validate(path):
     assert cfg.specimen.r_min < cfg.specimen.r_max
 
 
-def test_bad_config_exits_2(tmp_path, capsys):
+def test_bad_config_exits_2(tmp_path, cli):
     bad = tmp_path / "bad.toml"
     bad.write_text(
         (EXAMPLES / "ucs_quick.toml").read_text().replace("pb_fa = 30", "pb_fa = 30\npb_tenn = 1")
     )
-    code, out, err = run(["ucs", str(bad), "--out", str(tmp_path / "o")], capsys)
+    code, out, err = cli(["ucs", str(bad), "--out", str(tmp_path / "o")])
     assert code == 2 and "Traceback" not in out + err
     assert "material.pb_tenn" in err
     neg = tmp_path / "neg.toml"
     neg.write_text((EXAMPLES / "ucs_quick.toml").read_text().replace('"4 MPa"', '"-4 MPa"'))
-    code, _, err = run(["ucs", str(neg), "--out", str(tmp_path / "o2")], capsys)
+    code, _, err = cli(["ucs", str(neg), "--out", str(tmp_path / "o2")])
     assert code == 2 and "pb_ten" in err
 
 
-def test_quick_ucs_from_the_command_line(tmp_path, capsys):
+def test_quick_ucs_from_the_command_line(tmp_path, cli):
     out = tmp_path / "run"
-    code, text, err = run(
-        ["ucs", str(EXAMPLES / "ucs_quick.toml"), "--out", str(out), "--quiet"], capsys
-    )
+    code, text, err = cli(["ucs", str(EXAMPLES / "ucs_quick.toml"), "--out", str(out), "--quiet"])
     assert code == 0, err
     assert "ucs_pa:" in text and "report:" in text
     summary = json.loads((out / "summary.json").read_text())
     assert summary["ucs_pa"] > 0
     # A second run into the same folder is refused unless --overwrite.
-    code, _, err = run(["ucs", str(EXAMPLES / "ucs_quick.toml"), "--out", str(out)], capsys)
+    code, _, err = cli(["ucs", str(EXAMPLES / "ucs_quick.toml"), "--out", str(out)])
     assert code == 2 and "Traceback" not in err
