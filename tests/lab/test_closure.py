@@ -80,8 +80,8 @@ def lattice(nx: int, ny: int, *, shift: float = 0.0, walls: bool = True):
     pos = np.array(pos)
     packing = PackingConfig(width=width, height=height, r_min=0.99 * R, r_max=R, porosity=0.2)
     w = World(pos, np.full(len(pos), R), packing.density, np.zeros(len(pos), dtype=np.int64))
-    w.define_law("rock", "linear_pbond", **MATERIAL.rock_params())
-    w.define_law("platen", "linear", **MATERIAL.platen_params())
+    MATERIAL.rock_law().define(w, "rock")
+    MATERIAL.platen_law().define(w, "platen")
     w.set_default_law("rock")
     ids = {}
     if walls:

@@ -16,11 +16,11 @@ LAW = {"sj_kn": "11.6 GPa/m", "sj_ks": "4.5 GPa/m", "sj_fric": 0.7}
 def test_default_is_incremental_and_adds_no_engine_parameter():
     law = SmoothJointConfig(**LAW)
     assert law.sj_closure == "incremental"
-    assert "sj_geom" not in law.engine_params()
+    assert "sj_geom" not in law.engine_law().engine_params()
 
 
 def test_geometric_maps_to_sj_geom_and_the_engine_takes_it():
-    params = SmoothJointConfig(**LAW, sj_closure="geometric").engine_params()
+    params = SmoothJointConfig(**LAW, sj_closure="geometric").engine_law().engine_params()
     assert params["sj_geom"] == 1.0
     w = World(np.zeros((1, 2)), np.full(1, 1e-3), 2650.0)
     w.define_law("joint", "smooth_joint", **params)

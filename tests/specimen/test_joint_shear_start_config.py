@@ -15,11 +15,11 @@ LAW = {"sj_kn": "11.6 GPa/m", "sj_ks": "4.5 GPa/m", "sj_fric": 0.7}
 def test_default_is_unloaded_and_adds_no_engine_parameter():
     law = SmoothJointConfig(**LAW)
     assert law.sj_shear_start == "unloaded"
-    assert "sj_mob" not in law.engine_params()
+    assert "sj_mob" not in law.engine_law().engine_params()
 
 
 def test_mobilised_maps_to_sj_mob_and_the_engine_takes_it():
-    params = SmoothJointConfig(**LAW, sj_shear_start="mobilised").engine_params()
+    params = SmoothJointConfig(**LAW, sj_shear_start="mobilised").engine_law().engine_params()
     assert params["sj_mob"] == 1.0
     w = World(np.zeros((1, 2)), np.full(1, 1e-3), 2650.0)
     w.define_law("joint", "smooth_joint", **params)

@@ -13,6 +13,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from jointlab.config import FrozenModel
+from jointlab.laws import LinearLaw, ParallelBondLaw
 from jointlab.units import Angle, Density, Length, Stress
 
 
@@ -169,9 +170,9 @@ class MaterialConfig(FrozenModel):
     platen_emod: Stress | None = Field(default=None, gt=0)
     platen_fric: float = Field(default=0.0, ge=0)
 
-    def rock_params(self) -> dict[str, float]:
-        """Keyword arguments of ``World.define_law("rock", "linear_pbond", ...)``."""
-        return dict(
+    def rock_law(self) -> ParallelBondLaw:
+        """The rock's contact law: the linear parallel bond of these micro-parameters."""
+        return ParallelBondLaw(
             emod=self.emod,
             kratio=self.kratio,
             fric=self.fric,
@@ -179,12 +180,12 @@ class MaterialConfig(FrozenModel):
             pb_kratio=self.pb_kratio,
             pb_ten=self.pb_ten,
             pb_coh=self.pb_coh,
-            pb_fa=math.degrees(self.pb_fa),
+            pb_fa=self.pb_fa,
             pb_mcf=self.pb_mcf,
             pb_rmul=self.pb_rmul,
         )
 
-    def platen_params(self) -> dict[str, float]:
-        """Keyword arguments of ``World.define_law("platen", "linear", ...)``."""
+    def platen_law(self) -> LinearLaw:
+        """The platens' (and walls') contact law."""
         e = self.emod if self.platen_emod is None else self.platen_emod
-        return dict(emod=e, kratio=self.kratio, fric=self.platen_fric)
+        return LinearLaw(emod=e, kratio=self.kratio, fric=self.platen_fric)

@@ -18,6 +18,7 @@ import jointlab.specimen.packing as pk
 import jointlab.specimen.stress as st
 from jointlab.engine import World
 from jointlab.errors import JointlabError
+from jointlab.laws import LinearLaw
 from jointlab.specimen.config import MaterialConfig, PackingConfig
 from jointlab.specimen.divider import BLOCKS, Divider
 from jointlab.specimen.floaters import (
@@ -117,7 +118,7 @@ class GenesisWorld:
     mats: tuple[MaterialConfig, ...]
     laws: list[str]
     emod: float | np.ndarray
-    wall_law: dict
+    wall_law: LinearLaw
     friction: float
     tol: float
     max_steps: int
@@ -126,7 +127,7 @@ class GenesisWorld:
 
     def set_friction(self, friction: float) -> None:
         for name, m in zip(self.laws, self.mats, strict=True):
-            self.world.define_law(name, "linear", emod=m.emod, kratio=m.kratio, fric=friction)
+            LinearLaw(emod=m.emod, kratio=m.kratio, fric=friction).define(self.world, name)
 
 
 @dataclass
@@ -230,14 +231,14 @@ def make_genesis_world(att: Attempt) -> GenesisWorld:
         mats=mats,
         laws=laws,
         emod=emod,
-        wall_law=material.platen_params() | {"fric": 0.0},
+        wall_law=material.platen_law().model_copy(update={"fric": 0.0}),
         friction=cfg.genesis_friction,
         tol=cfg.equilibrium_ratio,
         # Waves cross the packing in ~sqrt(N) disc diameters; allow generously more.
         max_steps=max(20_000, int(200 * math.sqrt(p.n))),
     )
     gen.set_friction(gen.friction)
-    gw.define_law("genesis_wall", "linear", **gen.wall_law)
+    gen.wall_law.define(gw, "genesis_wall")
     gw.set_default_law("genesis")
     for k, name in enumerate(laws[1:], start=1):
         gw.assign_law(k, k, name)
@@ -315,8 +316,8 @@ def make_test_world(att: Attempt) -> TestWorld:
     carried over, so the world settles once more, its stress is installed, and the bonds go in."""
     cfg, opts, p, gen = att.cfg, att.opts, att.placed, att.gen
     fw = World(gen.world.positions, gen.world.radii, cfg.density, p.groups, threads=opts.threads)
-    fw.define_law("rock", "linear_pbond", **gen.mats[0].rock_params())
-    fw.define_law("platen", "linear", **att.material.platen_params())
+    gen.mats[0].rock_law().define(fw, "rock")
+    att.material.platen_law().define(fw, "platen")
     fw.set_default_law("rock")
     wall_ids = [fw.add_wall(p0, p1, "platen") for p0, p1 in p.segments]
     temporary_ids: list[int] = []
@@ -330,11 +331,11 @@ def make_test_world(att: Attempt) -> TestWorld:
         # which unjams a packing at sigma0 / E ~ 1e-4, and its boundary discs then wander into
         # the hollows of the other block's surface. The temporary wall comes after its own law,
         # so the laws and walls that stay are numbered as without it.
-        fw.define_law("divider", "linear", **gen.wall_law)
+        gen.wall_law.define(fw, "divider")
         temporary_ids = [fw.add_wall(p0, p1, "divider") for p0, p1 in p.temporary]
         # The upper block's own rock, if any, after every law the lab tests number.
         for k, m in enumerate(gen.mats[1:], start=1):
-            fw.define_law(ROCK_LAWS[k], "linear_pbond", **m.rock_params())
+            m.rock_law().define(fw, ROCK_LAWS[k])
             fw.assign_law(k, k, ROCK_LAWS[k])
         f = Steer(fw, p.area, cfg, att.report, p.groups, p.areas)
     f.settle(gen.tol, gen.max_steps)

@@ -29,6 +29,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from jointlab.config import FrozenModel
+from jointlab.laws import SmoothJointLaw
 from jointlab.profiles import Profile
 from jointlab.specimen.config import MaterialConfig
 from jointlab.units import Angle, Length, StiffnessPerArea, Stress
@@ -113,35 +114,27 @@ class SmoothJointConfig(FrozenModel):
     def bonded(self) -> bool:
         return self.sj_ten is not None or self.sj_coh is not None
 
-    def engine_params(self) -> dict[str, float]:
-        """Keyword arguments of ``World.define_law(name, "smooth_joint", ...)``."""
-        p: dict[str, float] = {
-            "sj_ks": self.sj_ks,
-            "sj_fric": self.sj_fric,
-            "sj_da": math.degrees(self.sj_da),
-            "sj_rmul": self.sj_rmul,
-        }
+    def engine_law(self) -> SmoothJointLaw:
+        """The joint's contact law as the engine takes it."""
+        p: dict = dict(
+            sj_ks=self.sj_ks, sj_fric=self.sj_fric, sj_da=self.sj_da, sj_rmul=self.sj_rmul
+        )
         if self.barton_bandis:
-            p |= {
-                "sj_bb_kini": self.sj_bb_kini,
-                "sj_bb_vm": self.sj_bb_vm,
-                "sj_bb_kwall": self.sj_bb_kwall,
-                "sj_bb_dmax": self.sj_bb_dmax,
-            }
+            p |= dict(
+                sj_bb_kini=self.sj_bb_kini,
+                sj_bb_vm=self.sj_bb_vm,
+                sj_bb_kwall=self.sj_bb_kwall,
+                sj_bb_dmax=self.sj_bb_dmax,
+            )
         else:
             p["sj_kn"] = self.sj_kn
-        if self.sj_closure == "geometric":
-            # Only when asked: the default law's parameters are what they always were.
-            p["sj_geom"] = 1.0
-        if self.sj_shear_start == "mobilised":
-            p["sj_mob"] = 1.0
         if self.bonded:
-            p |= {
-                "sj_ten": self.sj_ten or 0.0,
-                "sj_coh": self.sj_coh or 0.0,
-                "sj_fa": math.degrees(self.sj_fa),
-            }
-        return p
+            p |= dict(sj_ten=self.sj_ten or 0.0, sj_coh=self.sj_coh or 0.0, sj_fa=self.sj_fa)
+        return SmoothJointLaw(
+            **p,
+            sj_geom=self.sj_closure == "geometric",
+            sj_mob=self.sj_shear_start == "mobilised",
+        )
 
 
 class ProfileConfig(FrozenModel):

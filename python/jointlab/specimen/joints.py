@@ -210,7 +210,7 @@ def add_joint(world: World, polyline, joint: SmoothJointConfig, *, law: str = "j
     returns its index. The engine's refusals (a self-intersecting polyline) become
     JointErrors."""
     try:
-        world.define_law(law, "smooth_joint", **joint.engine_params())
+        joint.engine_law().define(world, law)
         return world.add_joint(np.asarray(polyline, dtype=float), law)
     except EngineError as e:
         raise JointError(f"joint: {e}") from None

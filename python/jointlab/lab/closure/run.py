@@ -246,7 +246,7 @@ def _seat(
         start = joint_normal_force(w, js.upper) / js.length
         args = (w, js.polyline, js.upper, law, js.length, js.section_scale)
         law, residual = calibrate_micro_law(*args, stresses, start)
-        w.define_law(JOINT_LAW, "smooth_joint", **law.engine_params())
+        law.engine_law().define(w, JOINT_LAW)
         # The contacts' forces follow the new law from their closures: seat them again.
         seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
     return law, residual
