@@ -61,18 +61,11 @@ class LinearLaw(EngineLaw):
     dp_sratio: float | None = None
 
 
-class ParallelBondLaw(EngineLaw):
-    """The linear parallel bond (docs/models/parallel_bond.md): a linear part (as
-    :class:`LinearLaw`) and a bond (``pb_*``)."""
+class ParallelBondLaw(LinearLaw):
+    """The linear parallel bond (docs/models/parallel_bond.md): the linear part's parameters
+    (:class:`LinearLaw`'s, which it goes on with once the bond breaks) and a bond (``pb_*``)."""
 
-    kind: Literal["linear_pbond"] = "linear_pbond"
-    emod: float | None = None
-    kratio: float | None = None
-    fric: float | None = None
-    kn: float | None = None
-    ks: float | None = None
-    dp_nratio: float | None = None
-    dp_sratio: float | None = None
+    kind: Literal["linear_pbond"] = "linear_pbond"  # type: ignore[assignment]
     pb_emod: float | None = None
     pb_kratio: float | None = None
     pb_kn: float | None = None
