@@ -34,14 +34,28 @@ def test_the_union_is_told_apart_by_kind():
         adapter.validate_python({"kind": "linear", "kn": 1.0, "pb_ten": 1e6})  # not its own
 
 
-def test_engine_params_are_degrees_and_flags_until_the_engine_takes_si():
+def test_engine_params_are_si_radians_and_booleans_as_the_engine_takes_them():
     law = laws.SmoothJointLaw(sj_kn=1e10, sj_ks=5e9, sj_da=math.radians(10), sj_mob=True)
     p = law.engine_params()
-    assert p["sj_da"] == pytest.approx(10.0, rel=1e-15)
-    assert p["sj_mob"] == 1.0 and "sj_geom" not in p  # an off flag is not passed
+    assert p["sj_da"] == math.radians(10)  # passed as it is: no conversion at the boundary
+    assert p["sj_mob"] is True and p["sj_geom"] is False
     assert "sj_ten" not in p and "kind" not in p  # unset parameters keep the engine's default
     bond = laws.ParallelBondLaw(emod=1e9, pb_emod=1e9, pb_ten=1e6, pb_coh=1e6, pb_fa=math.pi / 6)
-    assert bond.engine_params()["pb_fa"] == pytest.approx(30.0, rel=1e-15)
+    assert bond.engine_params()["pb_fa"] == math.pi / 6
+    w = world()
+    law.define(w, "joint")
+    bond.define(w, "rock")
+
+
+def test_the_engine_refuses_a_flag_as_a_number_and_an_angle_in_degrees():
+    w = world()
+    with pytest.raises(EngineError, match="sj_mob.*true or false"):
+        w.define_law("j", "smooth_joint", sj_kn=1e10, sj_ks=5e9, sj_mob=1.0)
+    with pytest.raises(EngineError, match="sj_kn.*number"):
+        w.define_law("j", "smooth_joint", sj_kn=True)
+    # 30 read as radians is beyond 90 degrees: the message gives both units.
+    with pytest.raises(EngineError, match=r"pb_fa.*rad.*deg"):
+        w.define_law("b", "linear_pbond", kn=1e6, pb_kn=1e9, pb_ten=1e6, pb_coh=1e6, pb_fa=30.0)
 
 
 def test_define_puts_the_law_in_the_world():

@@ -6,41 +6,24 @@ default holds. ``define(world, name)`` defines the law in a world; it is the one
 kind name meets ``World.define_law``. The specimen and joint configs build these from what a
 user writes (``MaterialConfig.rock_law``, ``SmoothJointConfig.law``); ``Law`` is the union a
 config field can hold, told apart by ``kind``.
-
-Today the engine still takes angles in degrees and flags as 0 / 1: ``engine_params`` converts
-at this one boundary.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Annotated, Literal
 
 from pydantic import Field
 
 from jointlab.config import StrictModel
 
-# Parameters that are angles (radians here, degrees for the engine) and flags (1 when on; off
-# flags are not passed, so a law without them has the parameters it always had).
-ANGLES = frozenset({"pb_fa", "sj_da", "sj_fa"})
-FLAGS = frozenset({"sj_geom", "sj_mob"})
-
 
 class EngineLaw(StrictModel):
     """What every law model shares: its parameters for the engine and its definition."""
 
-    def engine_params(self) -> dict[str, float]:
-        """The keyword parameters of ``World.define_law`` for this law."""
-        params: dict[str, float] = {}
-        for key, value in self.model_dump(exclude={"kind"}, exclude_none=True).items():
-            if key in FLAGS:
-                if value:
-                    params[key] = 1.0
-            elif key in ANGLES:
-                params[key] = math.degrees(value)
-            else:
-                params[key] = value
-        return params
+    def engine_params(self) -> dict[str, float | bool]:
+        """The keyword parameters of ``World.define_law`` for this law: the fields as they are
+        (the engine takes the same SI units, radians and booleans), less those left unset."""
+        return self.model_dump(exclude={"kind"}, exclude_none=True)
 
     def define(self, world, name: str) -> int:
         """Define this law as ``name`` in ``world``; returns its index."""

@@ -7,6 +7,8 @@ fixed step dt = 1e-6 s. Bond by the deformability method: kn_b = E_b / (r1 + r2)
 raises the tension by 50 Pa: the 1e5 Pa tensile strength is reached after 2000 steps.
 """
 
+import math
+
 import numpy as np
 import pytest
 
@@ -14,7 +16,14 @@ from jointlab.engine import CHECKPOINT_FORMAT_VERSION, LAW_KINDS, EngineError, W
 
 R = 0.01
 BOND = dict(
-    kn=1e6, ks=1e6, fric=0.5, pb_emod=1e9, pb_kratio=2.0, pb_ten=1e5, pb_coh=1e5, pb_fa=30.0
+    kn=1e6,
+    ks=1e6,
+    fric=0.5,
+    pb_emod=1e9,
+    pb_kratio=2.0,
+    pb_ten=1e5,
+    pb_coh=1e5,
+    pb_fa=math.radians(30),
 )
 
 

@@ -1,6 +1,8 @@
 """Small engine worlds for the results tests (a module, not conftest.py: tests/engine has
 a conftest of its own and a shared name would be ambiguous to import)."""
 
+import math
+
 import numpy as np
 
 from jointlab.engine import World
@@ -31,7 +33,7 @@ def broken_pair() -> World:
     w = World(np.array([[0.0, 0.0], [2 * r, 0.0]]), np.array([r, r]), timestep=1e-6)
     w.define_law(
         "rock", "linear_pbond", kn=1e6, ks=1e6, fric=0.5, pb_emod=1e9, pb_kratio=2.0,
-        pb_ten=1e5, pb_coh=1e5, pb_fa=30.0,
+        pb_ten=1e5, pb_coh=1e5, pb_fa=math.radians(30),
     )  # fmt: skip
     w.set_default_law("rock")
     w.fix([0, 1])

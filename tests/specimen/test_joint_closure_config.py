@@ -1,5 +1,5 @@
 """The smooth joint's closure mode in the config (``joint.law.sj_closure``): the default keeps
-the engine's parameters as they were, "geometric" maps to the engine's ``sj_geom = 1``, and a
+the engine's parameters as they were, "geometric" maps to the engine's ``sj_geom = True``, and a
 cut specimen refuses it (its discs straddle the joint line)."""
 
 import numpy as np
@@ -13,15 +13,15 @@ from jointlab.specimen.joints import JointError, cut_joint
 LAW = {"sj_kn": "11.6 GPa/m", "sj_ks": "4.5 GPa/m", "sj_fric": 0.7}
 
 
-def test_default_is_incremental_and_adds_no_engine_parameter():
+def test_default_is_incremental_and_passes_the_flag_off():
     law = SmoothJointConfig(**LAW)
     assert law.sj_closure == "incremental"
-    assert "sj_geom" not in law.engine_law().engine_params()
+    assert law.engine_law().engine_params()["sj_geom"] is False
 
 
 def test_geometric_maps_to_sj_geom_and_the_engine_takes_it():
     params = SmoothJointConfig(**LAW, sj_closure="geometric").engine_law().engine_params()
-    assert params["sj_geom"] == 1.0
+    assert params["sj_geom"] is True
     w = World(np.zeros((1, 2)), np.full(1, 1e-3), 2650.0)
     w.define_law("joint", "smooth_joint", **params)
     with pytest.raises(EngineError, match="sj_geom"):

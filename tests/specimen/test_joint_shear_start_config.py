@@ -1,5 +1,5 @@
 """The smooth joint's mobilised start in the config (``joint.law.sj_shear_start``): the default
-keeps the engine's parameters as they were, "mobilised" maps to the engine's ``sj_mob = 1``, and
+keeps the engine's parameters as they were, "mobilised" maps to the engine's ``sj_mob = True``, and
 bad values are errors naming the field."""
 
 import numpy as np
@@ -12,15 +12,15 @@ from jointlab.specimen.joint_config import SmoothJointConfig
 LAW = {"sj_kn": "11.6 GPa/m", "sj_ks": "4.5 GPa/m", "sj_fric": 0.7}
 
 
-def test_default_is_unloaded_and_adds_no_engine_parameter():
+def test_default_is_unloaded_and_passes_the_flag_off():
     law = SmoothJointConfig(**LAW)
     assert law.sj_shear_start == "unloaded"
-    assert "sj_mob" not in law.engine_law().engine_params()
+    assert law.engine_law().engine_params()["sj_mob"] is False
 
 
 def test_mobilised_maps_to_sj_mob_and_the_engine_takes_it():
     params = SmoothJointConfig(**LAW, sj_shear_start="mobilised").engine_law().engine_params()
-    assert params["sj_mob"] == 1.0
+    assert params["sj_mob"] is True
     w = World(np.zeros((1, 2)), np.full(1, 1e-3), 2650.0)
     w.define_law("joint", "smooth_joint", **params)
     with pytest.raises(EngineError, match="sj_mob"):

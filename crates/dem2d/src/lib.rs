@@ -21,7 +21,7 @@ pub mod servo;
 pub mod walls;
 pub mod world;
 
-pub use contact::{ContactState, Law, LAW_KINDS};
+pub use contact::{ContactState, Law, Param, LAW_KINDS};
 pub use cracks::{Crack, CrackMode};
 pub use error::{Error, Result};
 pub use particles::fix;

@@ -43,14 +43,12 @@ fn bad_walls_and_laws() {
     let mut w = world();
     assert!(msg(w.add_wall([0.0, 0.0], [0.0, 0.0], [0.0, 0.0], "l", 0)).contains("non-zero length"));
     assert!(msg(w.add_wall([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], "nope", 0)).contains("\"nope\""));
-    assert!(msg(w.define_law("x", "hertz", &[])).contains("unknown contact law kind \"hertz\""));
-    assert!(msg(w.define_law("x", "linear", &[("kk".into(), 1.0)])).contains("\"kk\""));
+    assert!(msg(w.define_law::<&str, f64>("x", "hertz", &[]))
+        .contains("unknown contact law kind \"hertz\""));
+    assert!(msg(w.define_law("x", "linear", &[("kk", 1.0)])).contains("\"kk\""));
     assert!(msg(w.define_law("x", "linear", &lin(-1.0, 1.0, 0.5))).contains("linear.kn"));
     assert!(msg(w.define_law("x", "linear", &lin(1.0, 1.0, f64::NAN))).contains("linear.fric"));
-    assert!(
-        msg(w.define_law("x", "linear", &[("kn".into(), 1.0), ("emod".into(), 1e9)]))
-            .contains("either kn")
-    );
+    assert!(msg(w.define_law("x", "linear", &[("kn", 1.0), ("emod", 1e9)])).contains("either kn"));
     assert!(msg(w.set_default_law("missing")).contains("missing"));
     assert!(msg(w.set_threads(0)).contains("threads"));
     assert!(msg(w.set_wall_velocity(3, [0.0, 0.0])).contains("wall index 3"));

@@ -20,7 +20,8 @@ const KS_B: f64 = 2.5e10;
 const A: f64 = 2.0 * R;
 const TEN: f64 = 1e5;
 const COH: f64 = 1e5;
-const FA: f64 = 30.0;
+/// The bond's friction angle, degrees (the engine takes radians).
+const FA_DEG: f64 = 30.0;
 
 fn pb(extra: &[(&str, f64)]) -> Vec<(String, f64)> {
     let mut v: Vec<(String, f64)> = [
@@ -31,7 +32,7 @@ fn pb(extra: &[(&str, f64)]) -> Vec<(String, f64)> {
         ("pb_kratio", 2.0),
         ("pb_ten", TEN),
         ("pb_coh", COH),
-        ("pb_fa", FA),
+        ("pb_fa", FA_DEG.to_radians()),
     ]
     .iter()
     .map(|(k, v)| (k.to_string(), *v))
@@ -243,7 +244,7 @@ fn shear_break_at_coulomb_strength_and_linear_after() {
     assert_eq!(crack.mode, CrackMode::Shear);
     let sigma_n = crack.normal_stress;
     assert!((sigma_n - 5e4).abs() < 1e-3 * 5e4, "sigma_n {sigma_n}");
-    let tau_c = COH + sigma_n * FA.to_radians().tan();
+    let tau_c = COH + sigma_n * FA_DEG.to_radians().tan();
     let excess = crack.shear_stress - tau_c;
     assert!(
         (0.0..25.5).contains(&excess),
@@ -367,7 +368,10 @@ fn bad_parameters_are_clear_errors() {
     assert!(err(pb(&[("pb_rmul", -1.0)])).contains("linear_pbond.pb_rmul"));
     assert!(err(pb(&[("pb_mcf", 1.5)])).contains("linear_pbond.pb_mcf"));
     assert!(err(pb(&[("pb_mcf", -0.1)])).contains("linear_pbond.pb_mcf"));
-    assert!(err(pb(&[("pb_fa", 90.0)])).contains("linear_pbond.pb_fa"));
+    assert!(err(pb(&[("pb_fa", 90f64.to_radians())])).contains("linear_pbond.pb_fa"));
+    // 30 read as radians is an angle beyond 90 degrees: refused, naming both units.
+    let e = err(pb(&[("pb_fa", 30.0)]));
+    assert!(e.contains("linear_pbond.pb_fa") && e.contains("deg"), "{e}");
     assert!(err(pb(&[("pb_emod", -1e9)])).contains("linear_pbond.pb_emod"));
     assert!(err(pb(&[("pb_kn", 1e9)])).contains("not both"));
     assert!(err(pb(&[("kn", -1.0)])).contains("linear_pbond.kn"));

@@ -1,4 +1,4 @@
-//! The smooth joint's geometric (flat-surface) closure, `sj_geom = 1`: delta = r_a + r_b -
+//! The smooth joint's geometric (flat-surface) closure, `sj_geom = true`: delta = r_a + r_b -
 //! (x_b - x_a) . n_j (+ what the contact added: dilation, a bond's offset), against the
 //! incremental default.
 //!
@@ -11,8 +11,8 @@
 //! (relative rounding 2^-24 = 6e-8), so forces derived from it match the hand value to 1e-7
 //! relative; the f64 arithmetic before the rounding loses at most ~1e-13 of the closures used here.
 mod common;
-use common::{lin, params};
-use dem2d::{fix, CrackMode, Error, Law, TimeStep, World};
+use common::{law_params, lin, params};
+use dem2d::{fix, CrackMode, Error, Law, Param, TimeStep, World};
 
 const R: f64 = 0.01;
 const DT: f64 = 1e-6;
@@ -21,23 +21,14 @@ const KS: f64 = 5e9;
 const A: f64 = 2.0 * R;
 const F32_REL: f64 = 1e-7;
 
-fn kv(list: &[(&str, f64)]) -> Vec<(String, f64)> {
-    list.iter().map(|(k, v)| (k.to_string(), *v)).collect()
-}
-
-fn joint_law(geom: f64, extra: &[(&str, f64)]) -> Vec<(String, f64)> {
-    let mut v = kv(&[
-        ("sj_kn", KN),
-        ("sj_ks", KS),
-        ("sj_fric", 0.5),
-        ("sj_geom", geom),
-    ]);
-    v.extend(kv(extra));
-    v
+fn joint_law(geom: bool, extra: &[(&str, f64)]) -> Vec<(String, Param)> {
+    let mut numbers = vec![("sj_kn", KN), ("sj_ks", KS), ("sj_fric", 0.5)];
+    numbers.extend(extra);
+    law_params(&numbers, &[("sj_geom", geom)])
 }
 
 /// Discs at (x, y), all of radius R and fully fixed, with the joint y = 0.
-fn world(law: &[(String, f64)], x: &[f64], y: &[f64]) -> World {
+fn world(law: &[(String, Param)], x: &[f64], y: &[f64]) -> World {
     let mut w = World::new(params(|q| {
         q.local_damping = 0.0;
         q.timestep = TimeStep::Fixed(DT);
@@ -78,7 +69,7 @@ fn forces(w: &World) -> (f64, f64) {
 fn head_on_geometric_normal_force_is_kn_a_times_extent_overlap() {
     for x_b in [0.0, 0.6 * R] {
         let y0 = if x_b == 0.0 { 2.0 * R - 1e-6 } else { 1.6 * R };
-        let mut w = world(&joint_law(1.0, &[]), &[0.0, x_b], &[-R, y0 - R]);
+        let mut w = world(&joint_law(true, &[]), &[0.0, x_b], &[-R, y0 - R]);
         w.particles_mut().vy[1] = -1e-3;
         for k in 0..300 {
             let before = w.particles().y[1] - w.particles().y[0];
@@ -119,7 +110,7 @@ fn head_on_geometric_normal_force_is_kn_a_times_extent_overlap() {
         }
     }
     // The same head-on press, incremental: 300 steps of 1 nm, the initial 1 um ignored.
-    let mut w = world(&joint_law(0.0, &[]), &[0.0, 0.0], &[-R, R - 1e-6]);
+    let mut w = world(&joint_law(false, &[]), &[0.0, 0.0], &[-R, R - 1e-6]);
     w.particles_mut().vy[1] = -1e-3;
     w.cycle(300).unwrap();
     let expect = KN * A * 300.0 * 1e-9;
@@ -160,7 +151,7 @@ fn sliding_disc_carries_kn_a_d_on_every_disc_it_meets_only_in_geometric_mode() {
     let half_window = ((2.0 * R).powi(2) - (2.0 * R - d).powi(2)).sqrt();
     let steps_in_contact = 2.0 * half_window / 1e-5;
     let x_row = [0.0, 2.0 * R, 4.0 * R, 6.0 * R];
-    for geom in [0.0, 1.0] {
+    for geom in [false, true] {
         let mut x = vec![-3.0 * R];
         let mut y = vec![R - d];
         x.extend(x_row);
@@ -194,7 +185,7 @@ fn sliding_disc_carries_kn_a_d_on_every_disc_it_meets_only_in_geometric_mode() {
                 met[i] += 1;
                 let (fn_, _) = law.normal_shear(st);
                 fn_max[i] = fn_max[i].max(fn_);
-                if geom == 1.0 {
+                if geom {
                     assert!(law.active(st));
                     // The creation ramp: the share W(u), u = s / D, s = 2R - d the discs'
                     // overlap, D their extent overlap; the state keeps 1 - W to 1/65535.
@@ -224,8 +215,8 @@ fn sliding_disc_carries_kn_a_d_on_every_disc_it_meets_only_in_geometric_mode() {
         // The full kn A D at the window's centre. Geometric: the force across peaks 4.5e-6 above
         // it next to the centre, where u is just below 1 (the ramp's own term W' (n . n_j - u) / 2,
         // second order in the lateral offset): within the per-step check's tolerance above.
-        let carried = if geom == 1.0 { KN * A * d } else { 0.0 };
-        let tol = if geom == 1.0 {
+        let carried = if geom { KN * A * d } else { 0.0 };
+        let tol = if geom {
             F32_REL + 1.0 / 65535.0
         } else {
             F32_REL
@@ -248,7 +239,14 @@ fn sliding_disc_carries_kn_a_d_on_every_disc_it_meets_only_in_geometric_mode() {
 // the rounding of the positions).
 #[test]
 fn bonded_geometric_joint_starts_unloaded_and_breaks_in_tension() {
-    let law = joint_law(1.0, &[("sj_ten", 1e4), ("sj_coh", 1e4), ("sj_fa", 30.0)]);
+    let law = joint_law(
+        true,
+        &[
+            ("sj_ten", 1e4),
+            ("sj_coh", 1e4),
+            ("sj_fa", 30f64.to_radians()),
+        ],
+    );
     let mut w = world(&law, &[0.0, 0.0], &[-R, R + 0.5e-9]);
     w.cycle(1).unwrap();
     assert_eq!(w.install_bonds("joint", 1e-9).unwrap(), 1);
@@ -285,7 +283,14 @@ fn bonded_geometric_joint_starts_unloaded_and_breaks_in_tension() {
 // = 12886.75 Pa, step ceil(12886.75 / 5) = 2578; friction holds mu Fn = 50 N from then on.
 #[test]
 fn bonded_geometric_joint_breaks_in_shear_at_cohesion_plus_friction() {
-    let law = joint_law(1.0, &[("sj_ten", 1e4), ("sj_coh", 1e4), ("sj_fa", 30.0)]);
+    let law = joint_law(
+        true,
+        &[
+            ("sj_ten", 1e4),
+            ("sj_coh", 1e4),
+            ("sj_fa", 30f64.to_radians()),
+        ],
+    );
     let mut w = world(&law, &[0.0, 0.0], &[-R, R - 5e-7]);
     w.cycle(1).unwrap();
     assert_eq!(w.install_bonds("joint", 1e-9).unwrap(), 1);
@@ -310,40 +315,44 @@ fn bonded_geometric_joint_breaks_in_shear_at_cohesion_plus_friction() {
 }
 
 #[test]
-fn sj_geom_must_be_0_or_1_and_geometric_walls_are_rejected() {
-    for (m, geometric) in [(0.0, false), (1.0, true)] {
-        match Law::from_params("smooth_joint", &joint_law(m, &[])).unwrap() {
+fn sj_geom_must_be_a_flag_and_geometric_walls_are_rejected() {
+    for geometric in [false, true] {
+        match Law::from_params("smooth_joint", &joint_law(geometric, &[])).unwrap() {
             Law::SmoothJoint(l) => assert_eq!(l.geometric, geometric),
             l => panic!("{}", l.kind()),
         }
     }
-    let default = Law::from_params("smooth_joint", &kv(&[("sj_kn", KN)])).unwrap();
+    let default = Law::from_params("smooth_joint", &law_params(&[("sj_kn", KN)], &[])).unwrap();
     assert!(matches!(default, Law::SmoothJoint(l) if !l.geometric));
-    for bad in [2.0, 0.5, -1.0] {
-        match Law::from_params("smooth_joint", &joint_law(bad, &[])) {
+    // A number, even 0 or 1, is not a flag.
+    for bad in [0.0, 1.0, 2.0, 0.5, -1.0] {
+        let mut p = joint_law(false, &[]);
+        p.retain(|(n, _)| n != "sj_geom");
+        p.push(("sj_geom".into(), Param::Number(bad)));
+        match Law::from_params("smooth_joint", &p) {
             Err(Error::Invalid { field, .. }) => assert_eq!(field, "smooth_joint.sj_geom"),
             other => panic!("sj_geom = {bad}: {other:?}"),
         }
     }
-    let mut w = world(&joint_law(1.0, &[]), &[0.0], &[R]);
+    let mut w = world(&joint_law(true, &[]), &[0.0], &[R]);
     let err = w
         .add_wall([-1.0, -1.0], [1.0, -1.0], [0.0, 0.0], "joint", 0)
         .unwrap_err();
     assert!(err.to_string().contains("sj_geom"), "{err}");
-    w.define_law("inc", "smooth_joint", &joint_law(0.0, &[]))
+    w.define_law("inc", "smooth_joint", &joint_law(false, &[]))
         .unwrap();
     w.add_wall([-1.0, -1.0], [1.0, -1.0], [0.0, 0.0], "inc", 0)
         .unwrap();
     // Redefining the wall's law as geometric is refused the same way, and the law stays as it
     // was (the wall keeps the incremental closure).
     let err = w
-        .define_law("inc", "smooth_joint", &joint_law(1.0, &[]))
+        .define_law("inc", "smooth_joint", &joint_law(true, &[]))
         .unwrap_err();
     assert!(err.to_string().contains("sj_geom"), "{err}");
     let inc = w.law_index("inc").unwrap() as usize;
     assert!(matches!(&w.laws()[inc], Law::SmoothJoint(l) if !l.geometric));
     // A law no wall uses may still be redefined as geometric.
-    w.define_law("joint", "smooth_joint", &joint_law(1.0, &[]))
+    w.define_law("joint", "smooth_joint", &joint_law(true, &[]))
         .unwrap();
 }
 
@@ -367,7 +376,7 @@ fn geometric_force_is_continuous_at_contact_creation() {
     for frac in [-1e-3, 1e-6, 1e-4, 1e-2, 0.1, 0.25, 0.5, 0.9, 0.9999, 1.0] {
         let s = frac * d; // the overlap; u = frac
         let l = ((2.0 * R - s).powi(2) - h * h).sqrt();
-        let mut w = world(&joint_law(1.0, &[("sj_ks", 0.0)]), &[0.0, l], &[-R, h - R]);
+        let mut w = world(&joint_law(true, &[("sj_ks", 0.0)]), &[0.0, l], &[-R, h - R]);
         w.cycle(1).unwrap();
         let u = s / d;
         let (ww, dw) = (smoothstep(u), smoothstep_slope(u));
@@ -411,7 +420,7 @@ fn geometric_contact_life_conserves_energy() {
     let d = 1e-4;
     let half_window = ((2.0 * R).powi(2) - (2.0 * R - d).powi(2)).sqrt();
     let mut w = world(
-        &joint_law(1.0, &[("sj_ks", 0.0), ("sj_fric", 0.0)]),
+        &joint_law(true, &[("sj_ks", 0.0), ("sj_fric", 0.0)]),
         &[0.0, -half_window - 1e-4],
         &[-R, R - d],
     );
@@ -477,7 +486,7 @@ fn geometric_resting_joint_settles_under_constant_load() {
     w.add_particles(&x, &y, &[R; 3], &[2650.0; 3], &[0; 3])
         .unwrap();
     w.define_law("rock", "linear", &lin(1e6, 1e6, 0.5)).unwrap();
-    w.define_law("joint", "smooth_joint", &joint_law(1.0, &[("sj_ks", 0.0)]))
+    w.define_law("joint", "smooth_joint", &joint_law(true, &[("sj_ks", 0.0)]))
         .unwrap();
     w.set_default_law("rock").unwrap();
     w.add_joint(&[[-10.0, 0.0], [10.0, 0.0]], "joint").unwrap();

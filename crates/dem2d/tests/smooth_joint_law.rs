@@ -85,7 +85,10 @@ fn contact_state_stays_small() {
 #[test]
 fn blocked_dilation_raises_normal_force_by_kn_a_tan_psi_per_slip() {
     let psi = 20f64.to_radians();
-    let mut w = pair(&joint_params(&[("sj_da", 20.0)]), [0.0, 2.0 * R - 1e-9]);
+    let mut w = pair(
+        &joint_params(&[("sj_da", 20f64.to_radians())]),
+        [0.0, 2.0 * R - 1e-9],
+    );
     set_v(&mut w, 1, [0.0, -1e-3]);
     w.cycle(1000).unwrap();
     let (fn0, fs0) = forces(&w);
@@ -134,7 +137,11 @@ fn blocked_dilation_raises_normal_force_by_kn_a_tan_psi_per_slip() {
 // steps (crack recorded at step 999, +-1 for the rounding of the sum).
 #[test]
 fn bonded_joint_breaks_in_tension_at_its_tensile_strength() {
-    let p = joint_params(&[("sj_ten", 1e4), ("sj_coh", 1e4), ("sj_fa", 30.0)]);
+    let p = joint_params(&[
+        ("sj_ten", 1e4),
+        ("sj_coh", 1e4),
+        ("sj_fa", 30f64.to_radians()),
+    ]);
     let mut w = pair(&p, [0.0, 2.0 * R]);
     assert_eq!(w.install_bonds("joint", 1e-9).unwrap(), 1);
     assert_eq!(w.bond_counts(), (1, 1));
@@ -182,7 +189,11 @@ fn bonded_joint_breaks_in_tension_at_its_tensile_strength() {
 // holds the shear force at mu Fn = 50 N from that same step on.
 #[test]
 fn bonded_joint_breaks_in_shear_at_cohesion_plus_friction() {
-    let p = joint_params(&[("sj_ten", 1e4), ("sj_coh", 1e4), ("sj_fa", 30.0)]);
+    let p = joint_params(&[
+        ("sj_ten", 1e4),
+        ("sj_coh", 1e4),
+        ("sj_fa", 30f64.to_radians()),
+    ]);
     let mut w = pair(&p, [0.0, 2.0 * R]);
     w.install_bonds("joint", 1e-9).unwrap();
     set_v(&mut w, 1, [0.0, -1e-3]);
@@ -454,7 +465,7 @@ fn bad_joints_are_clear_errors() {
     };
     assert!(bad(&[("sj_ks", 1.0)]).contains("sj_kn"));
     assert!(bad(&[("sj_kn", -1.0)]).contains("smooth_joint.sj_kn"));
-    assert!(bad(&[("sj_kn", 1.0), ("sj_da", 95.0)]).contains("sj_da"));
+    assert!(bad(&[("sj_kn", 1.0), ("sj_da", 95f64.to_radians())]).contains("sj_da"));
     assert!(bad(&[("sj_kn", 1.0), ("sj_bb_kini", 1.0)]).contains("not a mix"));
     let bb = [
         ("sj_bb_kini", 1.0),
@@ -469,7 +480,10 @@ fn bad_joints_are_clear_errors() {
 // as the original (bitwise-equal kinematics).
 #[test]
 fn checkpoint_round_trip_with_joints() {
-    let mut w = pair(&joint_params(&[("sj_da", 5.0)]), [0.0, 2.0 * R - 1e-9]);
+    let mut w = pair(
+        &joint_params(&[("sj_da", 5f64.to_radians())]),
+        [0.0, 2.0 * R - 1e-9],
+    );
     set_v(&mut w, 1, [1e-3, -1e-3]);
     w.cycle(500).unwrap();
     w.set_joint_side_checking(false);

@@ -1,12 +1,12 @@
-//! The smooth joint's mobilised start (`sj_mob = 1`, docs/models/smooth_joint.md): a pair in the
+//! The smooth joint's mobilised start (`sj_mob = true`, docs/models/smooth_joint.md): a pair in the
 //! entry half of its lateral window keeps at least m mu Fn of shear force, m the law's mean
 //! mobilisation at the last pass.
 //! Hand-derived single-contact cases on the law, a two-pair world where m comes from the other
 //! pair, and determinism (threads, checkpoints) with the option on.
 mod common;
-use common::{lin, packing_world, params};
+use common::{law_params, lin, packing_world, params};
 use dem2d::contact::{ContactLaw, Geometry, LawOutput, Pair, SmoothJointLaw, SmoothJointState};
-use dem2d::{fix, ContactState, Law, TimeStep, World};
+use dem2d::{fix, ContactState, Law, Param, TimeStep, World};
 
 const R: f64 = 0.01;
 const DT: f64 = 1e-6;
@@ -15,18 +15,11 @@ const KS: f64 = 5e9;
 const MU: f64 = 0.5;
 const A: f64 = 2.0 * R;
 
-fn kv(list: &[(&str, f64)]) -> Vec<(String, f64)> {
-    list.iter().map(|(k, v)| (k.to_string(), *v)).collect()
-}
-
-fn law(mob: f64, geom: f64) -> SmoothJointLaw {
-    let p = kv(&[
-        ("sj_kn", KN),
-        ("sj_ks", KS),
-        ("sj_fric", MU),
-        ("sj_mob", mob),
-        ("sj_geom", geom),
-    ]);
+fn law(mob: bool, geom: bool) -> SmoothJointLaw {
+    let p = law_params(
+        &[("sj_kn", KN), ("sj_ks", KS), ("sj_fric", MU)],
+        &[("sj_mob", mob), ("sj_geom", geom)],
+    );
     SmoothJointLaw::from_params(&p).unwrap()
 }
 
@@ -68,7 +61,7 @@ fn fresh(l: &SmoothJointLaw) -> SmoothJointState {
 #[test]
 fn an_entering_contact_holds_m_mu_fn_and_a_leaving_one_does_not() {
     for m in [0.6, -0.6] {
-        let mut l = law(1.0, 0.0);
+        let mut l = law(true, false);
         l.mob = m;
         let (entry, exit) = ([-0.6 * m.signum(), 0.8], [0.6 * m.signum(), 0.8]);
         let (mut s, mut t) = (fresh(&l), fresh(&l));
@@ -101,8 +94,8 @@ fn an_entering_contact_holds_m_mu_fn_and_a_leaving_one_does_not() {
 // history with closing, sliding past the limit, opening and re-closing, in both closure modes.
 #[test]
 fn zero_mobilisation_is_the_law_without_the_option() {
-    for geom in [0.0, 1.0] {
-        let (off, on) = (law(0.0, geom), law(1.0, geom));
+    for geom in [false, true] {
+        let (off, on) = (law(false, geom), law(true, geom));
         let (mut a, mut b) = (fresh(&off), fresh(&on));
         let mut overlap = 0.0;
         for k in 0..400 {
@@ -129,13 +122,18 @@ fn zero_mobilisation_is_the_law_without_the_option() {
 
 #[test]
 fn bad_mobilised_start_values_are_errors_naming_the_field() {
-    let bad = |p: &[(&str, f64)]| SmoothJointLaw::from_params(&kv(p)).unwrap_err().to_string();
-    let e = bad(&[("sj_kn", KN), ("sj_ks", KS), ("sj_mob", 0.5)]);
-    assert!(e.contains("sj_mob"), "{e}");
-    let e = bad(&[("sj_kn", KN), ("sj_mob", 1.0)]);
+    let bad = |p: &[(String, Param)]| SmoothJointLaw::from_params(p).unwrap_err().to_string();
+    // A flag given as a number is refused, whatever the number.
+    for m in [0.0, 0.5, 1.0] {
+        let mut p = law_params(&[("sj_kn", KN), ("sj_ks", KS)], &[]);
+        p.push(("sj_mob".into(), Param::Number(m)));
+        let e = bad(&p);
+        assert!(e.contains("sj_mob") && e.contains("true or false"), "{e}");
+    }
+    let e = bad(&law_params(&[("sj_kn", KN)], &[("sj_mob", true)]));
     assert!(e.contains("sj_mob") && e.contains("sj_ks"), "{e}");
     let mut w = World::new(params(|_| {})).unwrap();
-    let sj = kv(&[("sj_kn", KN), ("sj_ks", KS), ("sj_mob", 1.0)]);
+    let sj = law_params(&[("sj_kn", KN), ("sj_ks", KS)], &[("sj_mob", true)]);
     w.define_law("joint", "smooth_joint", &sj).unwrap();
     let e = w
         .add_wall([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], "joint", 0)
@@ -143,7 +141,7 @@ fn bad_mobilised_start_values_are_errors_naming_the_field() {
         .to_string();
     assert!(e.contains("sj_mob"), "{e}");
     // Nor can a wall's law be redefined with it afterwards.
-    let plain = kv(&[("sj_kn", KN), ("sj_ks", KS)]);
+    let plain = law_params(&[("sj_kn", KN), ("sj_ks", KS)], &[]);
     w.define_law("wall_joint", "smooth_joint", &plain).unwrap();
     w.add_wall([0.0, 0.0], [1.0, 0.0], [0.0, 0.0], "wall_joint", 0)
         .unwrap();
@@ -193,12 +191,10 @@ fn a_new_contact_takes_the_mobilisation_of_the_joint_on_either_side() {
     w.add_particles(&x, &y, &[R; 4], &[2650.0; 4], &[0; 4])
         .unwrap();
     w.define_law("rock", "linear", &lin(1e6, 1e6, 0.5)).unwrap();
-    let sj = kv(&[
-        ("sj_kn", KN),
-        ("sj_ks", KS),
-        ("sj_fric", MU),
-        ("sj_mob", 1.0),
-    ]);
+    let sj = law_params(
+        &[("sj_kn", KN), ("sj_ks", KS), ("sj_fric", MU)],
+        &[("sj_mob", true)],
+    );
     w.define_law("joint", "smooth_joint", &sj).unwrap();
     w.set_default_law("rock").unwrap();
     w.add_joint(&[[-1.0, R], [1.0, R]], "joint").unwrap();
@@ -245,12 +241,10 @@ fn a_new_contact_takes_the_mobilisation_of_the_joint_on_either_side() {
 /// the incremental closure with the mobilised start, under gravity.
 fn jointed(threads: usize) -> World {
     let mut w = packing_world(60, 60, 7, params(|p| p.gravity = [0.0, -9.81]), 0.5);
-    let sj = kv(&[
-        ("sj_kn", 6e9),
-        ("sj_ks", 3e9),
-        ("sj_fric", 0.5),
-        ("sj_mob", 1.0),
-    ]);
+    let sj = law_params(
+        &[("sj_kn", 6e9), ("sj_ks", 3e9), ("sj_fric", 0.5)],
+        &[("sj_mob", true)],
+    );
     w.define_law("joint", "smooth_joint", &sj).unwrap();
     w.add_joint(&[[-1.0, 60e-3], [1.0, 60e-3]], "joint")
         .unwrap();

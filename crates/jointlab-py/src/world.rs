@@ -1,10 +1,10 @@
 //! `jointlab._core.World`: the engine world seen from Python. Arrays go in and out as numpy;
 //! every method converts and forwards, nothing more.
 
-use dem2d::{fix, NormalMode, Params, TimeStep, World};
+use dem2d::{fix, NormalMode, Param, Params, TimeStep, World};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict};
+use pyo3::types::{PyBool, PyBytes, PyDict};
 
 use crate::arrays::{groups_or_zero, pairs_array, per_particle, points, vec1, xy_array};
 use crate::bonds;
@@ -83,7 +83,8 @@ impl PyWorld {
             .map_err(to_py)
     }
 
-    /// Define a named contact law of kind `kind` (see LAW_KINDS) with SI parameters, e.g.
+    /// Define a named contact law of kind `kind` (see LAW_KINDS) with SI parameters (angles in
+    /// radians, flags as True / False), e.g.
     /// `define_law("rock", "linear", kn=1e8, ks=5e7, fric=0.5)`. Returns its index.
     #[pyo3(signature = (name, kind, **params))]
     fn define_law(
@@ -92,13 +93,21 @@ impl PyWorld {
         kind: &str,
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<u16> {
-        let mut list = Vec::new();
+        let mut list: Vec<(String, Param)> = Vec::new();
         if let Some(d) = params {
             for (k, v) in d.iter() {
                 let key: String = k.extract()?;
-                let val: f64 = v
-                    .extract()
-                    .map_err(|_| invalid(format!("{kind}.{key} must be a number (SI units)")))?;
+                // A Python bool is an int, so it is told apart first: flags cross as booleans.
+                let val = if v.is_instance_of::<PyBool>() {
+                    Param::Flag(v.extract()?)
+                } else {
+                    Param::Number(v.extract().map_err(|_| {
+                        invalid(format!(
+                            "{kind}.{key} must be a number (SI units, angles in radians) or a \
+                             flag (True / False)"
+                        ))
+                    })?)
+                };
                 list.push((key, val));
             }
         }

@@ -47,12 +47,12 @@ class SmoothJointConfig(FrozenModel):
     discs touch, so a pair that meets sideways while the blocks interpenetrate starts unloaded
     and a sliding joint sinks contact after contact; ``"geometric"`` takes the overlap of the two
     discs' extents along the joint normal, so the blocks act as two surfaces (engine
-    ``sj_geom = 1``; docs/models/smooth_joint.md, "Closure modes", has the lab numbers). Not for
+    ``sj_geom = True``; docs/models/smooth_joint.md, "Closure modes", has the lab numbers). Not for
     a cut specimen, whose discs straddle the joint line.
 
     ``sj_shear_start``: ``"unloaded"`` (default, PFC's) starts every new contact with no shear
     force; ``"mobilised"`` keeps a young contact's shear force at least at the joint's mean
-    mobilisation times its friction limit while its normal force grows (engine ``sj_mob = 1``;
+    mobilisation times its friction limit while its normal force grows (engine ``sj_mob = True``;
     docs/models/smooth_joint.md, "Mobilised start"): a sliding joint whose contacts die before
     they are mobilised (a soft ``sj_ks``) then slides at ``sj_fric`` sigma_n. Needs ``sj_ks > 0``.
 

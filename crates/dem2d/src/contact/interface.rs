@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// How a bond failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -215,36 +215,4 @@ pub trait LawHooks: ContactLaw {
         Self::State: 'a,
     {
     }
-}
-
-/// Read named parameters into a law's fields. `spec` lists (name, slot); unknown names are an
-/// error naming the law and the known names.
-pub(crate) fn read_params(
-    law: &str,
-    params: &[(String, f64)],
-    spec: &mut [(&str, &mut Option<f64>)],
-) -> Result<()> {
-    for (name, value) in params {
-        let slot = spec.iter_mut().find(|(n, _)| n == name);
-        match slot {
-            Some((_, s)) => {
-                if !value.is_finite() {
-                    return Err(Error::invalid(
-                        format!("{law}.{name}"),
-                        format!("{value} is not finite"),
-                    ));
-                }
-                **s = Some(*value);
-            }
-            None => {
-                let known: Vec<&str> = spec.iter().map(|(n, _)| *n).collect();
-                return Err(Error::UnknownParam {
-                    law: law.to_string(),
-                    param: name.clone(),
-                    known: known.join(", "),
-                });
-            }
-        }
-    }
-    Ok(())
 }

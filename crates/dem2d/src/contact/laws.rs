@@ -16,6 +16,7 @@ use crate::contact::interface::{ContactLaw, LawHooks, Pair};
 use crate::contact::law::linear::{LinearLaw, LinearState};
 use crate::contact::law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 use crate::contact::law::smooth_joint::{SmoothJointLaw, SmoothJointState};
+use crate::contact::params::Param;
 use crate::error::{Error, Result};
 
 /// A law's own state inside a contact's [`ContactState`]: written by [`laws!`] for every row.
@@ -49,8 +50,9 @@ macro_rules! laws {
         pub const LAW_KINDS: &[&str] = &[$($kind),+];
 
         impl Law {
-            /// Build a law from its kind name and named parameters (SI units).
-            pub fn from_params(kind: &str, params: &[(String, f64)]) -> Result<Law> {
+            /// Build a law from its kind name and named parameters (SI units, angles in
+            /// radians, flags as booleans).
+            pub fn from_params(kind: &str, params: &[(String, Param)]) -> Result<Law> {
                 match kind {
                     $($kind => Ok(Law::$variant(<$law>::from_params(params)?)),)+
                     _ => Err(Error::UnknownLaw(kind.to_string(), LAW_KINDS.join(", "))),
@@ -241,8 +243,7 @@ mod tests {
     use super::*;
 
     fn law(kind: &str, params: &[(&str, f64)]) -> Law {
-        let p: Vec<(String, f64)> = params.iter().map(|(n, v)| (n.to_string(), *v)).collect();
-        Law::from_params(kind, &p).unwrap()
+        Law::from_params(kind, &crate::contact::params::to_params(params)).unwrap()
     }
 
     /// The table's lists, which the bindings export and the error messages quote.

@@ -1,5 +1,5 @@
 //! Contacts: the geometry handed to a law and the law interface (`interface.rs`), the laws
-//! themselves (`law/`, one folder each), the table of laws (`laws.rs`), the contact lists
+//! themselves (`law/`, one folder each), the table of laws (`laws.rs`), the parameters they are built from (`params.rs`), the contact lists
 //! (`store.rs`) and the group-pair assignment rule (`assign.rs`).
 //!
 //! A contact law sees only the contact's kinematics ([`Geometry`]) and its own persistent state,
@@ -13,6 +13,7 @@ pub mod assign;
 pub mod interface;
 pub mod law;
 pub mod laws;
+pub mod params;
 pub mod store;
 
 pub use interface::{ContactLaw, CrackMode, FailureInfo, Geometry, LawHooks, LawOutput, Pair};
@@ -21,3 +22,4 @@ pub use law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 pub use law::smooth_joint::{SmoothJointLaw, SmoothJointState};
 pub(crate) use laws::{with_each_law, with_law};
 pub use laws::{ContactState, Law, LawState, LAW_KINDS};
+pub use params::{LawParams, Param};

@@ -354,14 +354,14 @@ pub(crate) mod tests {
             v
         };
         let laws = [
-            Law::from_params("linear", &[("kn".into(), 1e6)]).unwrap(),
+            Law::from_params("linear", &[("kn".into(), 1e6.into())]).unwrap(),
             Law::from_params(
                 "linear_pbond",
                 &[
-                    ("kn".into(), 1e6),
-                    ("pb_kn".into(), 1e9),
-                    ("pb_ten".into(), 1e6),
-                    ("pb_coh".into(), 1e6),
+                    ("kn".into(), 1e6.into()),
+                    ("pb_kn".into(), 1e9.into()),
+                    ("pb_ten".into(), 1e6.into()),
+                    ("pb_coh".into(), 1e6.into()),
                 ],
             )
             .unwrap(),

@@ -499,7 +499,7 @@ mod tests {
             bond: BondStiffness::Direct { kn: 1e4, ks: 4e3 },
             pb_ten: 1e3,
             pb_coh: 1.5e3,
-            pb_fa: 20.0,
+            pb_fa: 20f64.to_radians(),
             pb_mcf: 0.5,
             pb_rmul: 1.0,
         };

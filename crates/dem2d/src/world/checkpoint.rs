@@ -10,8 +10,9 @@ use super::World;
 use crate::error::{Error, Result};
 
 const MAGIC: &[u8; 8] = b"DEM2DCKP";
-/// Bump whenever the serialized layout of [`World`] changes.
-pub const FORMAT_VERSION: u32 = 6;
+/// Bump whenever the serialized layout of [`World`], or the meaning of a stored field, changes
+/// (7: the laws hold their angles in radians).
+pub const FORMAT_VERSION: u32 = 7;
 
 fn ckpt_err(path: &Path, reason: impl std::fmt::Display) -> Error {
     Error::Checkpoint {

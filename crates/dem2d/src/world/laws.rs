@@ -1,13 +1,21 @@
 //! Contact laws in the world: defining them by name and kind, and which contacts get which.
 
 use super::World;
+use crate::contact::params::{to_params, Param};
 use crate::contact::Law;
 use crate::error::{Error, Result};
 
 impl World {
     /// Define (or redefine with new parameters) a named contact law; returns its index.
-    pub fn define_law(&mut self, name: &str, kind: &str, params: &[(String, f64)]) -> Result<u16> {
-        let law = Law::from_params(kind, params)?;
+    /// `params` are (name, value) pairs: plain numbers (SI units, angles in radians), or
+    /// [`Param`]s where flags are among them.
+    pub fn define_law<S: AsRef<str>, P: Copy + Into<Param>>(
+        &mut self,
+        name: &str,
+        kind: &str,
+        params: &[(S, P)],
+    ) -> Result<u16> {
+        let law = Law::from_params(kind, &to_params(params))?;
         if let Some(i) = self.law_names.iter().position(|n| n == name) {
             if self.laws[i].kind() != law.kind() {
                 return Err(Error::invalid(

@@ -84,7 +84,7 @@ pub fn block(theta_deg: f64, psi_deg: f64) -> Block {
         ("sj_kn", 1e12),
         ("sj_ks", 5e11),
         ("sj_fric", MU),
-        ("sj_da", psi_deg),
+        ("sj_da", psi_deg.to_radians()),
     ]);
     let joint_law = w.define_law("joint", "smooth_joint", &sj).unwrap();
     w.define_law("wall", "linear", &lin(1e9, 0.0, 0.0)).unwrap();

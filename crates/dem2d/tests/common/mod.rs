@@ -1,7 +1,7 @@
 //! Shared set-ups for the engine's integration tests.
 #![allow(dead_code)]
 
-use dem2d::{Params, World};
+use dem2d::{Param, Params, World};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -9,6 +9,15 @@ pub fn params(p: impl FnOnce(&mut Params)) -> Params {
     let mut prm = Params::default();
     p(&mut prm);
     prm
+}
+
+/// Law parameters from numbers (SI units, angles in radians) and flags.
+pub fn law_params(numbers: &[(&str, f64)], flags: &[(&str, bool)]) -> Vec<(String, Param)> {
+    let numbers = numbers
+        .iter()
+        .map(|(k, v)| (k.to_string(), Param::Number(*v)));
+    let flags = flags.iter().map(|(k, v)| (k.to_string(), Param::Flag(*v)));
+    numbers.chain(flags).collect()
 }
 
 pub fn lin(kn: f64, ks: f64, fric: f64) -> Vec<(String, f64)> {

@@ -16,7 +16,8 @@ mod tests;
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::interface::{read_params, ContactLaw, Geometry, LawHooks, LawOutput, Pair};
+use crate::contact::interface::{ContactLaw, Geometry, LawHooks, LawOutput, Pair};
+use crate::contact::params::{LawParams, Param};
 use crate::error::{Error, Result};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -58,22 +59,19 @@ pub const PARAMS: &[&str] = &[
 ];
 
 impl LinearLaw {
-    pub fn from_params(params: &[(String, f64)]) -> Result<Self> {
-        let (mut kn, mut ks, mut emod, mut kratio) = (None, None, None, None);
-        let (mut fric, mut dpn, mut dps) = (None, None, None);
-        read_params(
-            "linear",
-            params,
-            &mut [
-                ("kn", &mut kn),
-                ("ks", &mut ks),
-                ("emod", &mut emod),
-                ("kratio", &mut kratio),
-                ("fric", &mut fric),
-                ("dp_nratio", &mut dpn),
-                ("dp_sratio", &mut dps),
-            ],
-        )?;
+    pub fn from_params(params: &[(String, Param)]) -> Result<Self> {
+        let p = LawParams::new("linear", params, PARAMS)?;
+        let (kn, ks, emod, kratio) = (
+            p.number("kn")?,
+            p.number("ks")?,
+            p.number("emod")?,
+            p.number("kratio")?,
+        );
+        let (fric, dpn, dps) = (
+            p.number("fric")?,
+            p.number("dp_nratio")?,
+            p.number("dp_sratio")?,
+        );
         let stiffness =
             match (kn, ks, emod, kratio) {
                 (Some(kn), ks, None, None) => {

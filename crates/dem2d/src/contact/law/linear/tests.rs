@@ -4,8 +4,7 @@
 use super::*;
 
 fn law(params: &[(&str, f64)]) -> Result<LinearLaw> {
-    let p: Vec<(String, f64)> = params.iter().map(|(n, v)| (n.to_string(), *v)).collect();
-    LinearLaw::from_params(&p)
+    LinearLaw::from_params(&crate::contact::params::to_params(params))
 }
 
 fn touching(overlap: f64, dv: [f64; 2]) -> Geometry {

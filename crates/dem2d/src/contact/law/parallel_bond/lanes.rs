@@ -28,7 +28,7 @@ impl BondParams {
             coh: law.pb_coh,
             mcf: law.pb_mcf,
             // The value ParallelBondLaw::failure computes, once per chunk instead of per bond.
-            tan_fa: law.pb_fa.to_radians().tan(),
+            tan_fa: law.pb_fa.tan(),
         }
     }
 }

@@ -31,9 +31,10 @@ mod tests;
 use serde::{Deserialize, Serialize};
 
 use crate::contact::interface::{
-    read_params, ContactLaw, CrackMode, FailureInfo, Geometry, LawHooks, LawOutput, Pair,
+    ContactLaw, CrackMode, FailureInfo, Geometry, LawHooks, LawOutput, Pair,
 };
 use crate::contact::law::linear::{self, LinearLaw, LinearState};
+use crate::contact::params::{check_angle, LawParams, Param};
 use crate::error::{Error, Result};
 
 const LAW: &str = "linear_pbond";
@@ -56,7 +57,7 @@ pub struct ParallelBondLaw {
     pub pb_ten: f64,
     /// Cohesion c (Pa).
     pub pb_coh: f64,
-    /// Friction angle phi_b (degrees), as PFC takes it.
+    /// Friction angle phi_b (rad; PFC takes degrees).
     pub pb_fa: f64,
     /// Moment contribution factor beta in [0, 1]; PFC's default 1 counts the full bending stress.
     pub pb_mcf: f64,
@@ -190,28 +191,19 @@ fn rename(e: Error) -> Error {
 }
 
 impl ParallelBondLaw {
-    pub fn from_params(params: &[(String, f64)]) -> Result<Self> {
-        // One read over every name, so an unknown name is reported with the full list.
-        let mut slots: Vec<Option<f64>> = vec![None; linear::PARAMS.len() + BOND_PARAMS.len()];
-        {
-            let mut spec: Vec<(&str, &mut Option<f64>)> = linear::PARAMS
-                .iter()
-                .chain(BOND_PARAMS)
-                .copied()
-                .zip(slots.iter_mut())
-                .collect();
-            read_params(LAW, params, &mut spec)?;
-        }
-        let lin_params: Vec<(String, f64)> = params
-            .iter()
-            .filter(|(n, _)| linear::PARAMS.contains(&n.as_str()))
-            .cloned()
-            .collect();
-        let linear = LinearLaw::from_params(&lin_params).map_err(rename)?;
-        let b = &slots[linear::PARAMS.len()..];
-        let get = |name: &str| b[BOND_PARAMS.iter().position(|n| *n == name).unwrap_or(0)];
+    pub fn from_params(params: &[(String, Param)]) -> Result<Self> {
+        // One check over every name, so an unknown name is reported with the full list.
+        let known: Vec<&str> = linear::PARAMS.iter().chain(BOND_PARAMS).copied().collect();
+        let p = LawParams::new(LAW, params, &known)?;
+        let linear = LinearLaw::from_params(&p.subset(linear::PARAMS)).map_err(rename)?;
+        let get = |name: &str| p.number(name);
         let bond =
-            match (get("pb_kn"), get("pb_ks"), get("pb_emod"), get("pb_kratio")) {
+            match (
+                get("pb_kn")?,
+                get("pb_ks")?,
+                get("pb_emod")?,
+                get("pb_kratio")?,
+            ) {
                 (Some(kn), ks, None, None) => BondStiffness::Direct {
                     kn,
                     ks: ks.unwrap_or(kn),
@@ -227,7 +219,7 @@ impl ParallelBondLaw {
                 )),
             };
         let required = |name: &str| {
-            get(name).ok_or_else(|| {
+            get(name)?.ok_or_else(|| {
                 Error::invalid(
                     format!("{LAW}.{name}"),
                     "is required (a bond strength in Pa)",
@@ -239,9 +231,9 @@ impl ParallelBondLaw {
             bond,
             pb_ten: required("pb_ten")?,
             pb_coh: required("pb_coh")?,
-            pb_fa: get("pb_fa").unwrap_or(0.0),
-            pb_mcf: get("pb_mcf").unwrap_or(1.0),
-            pb_rmul: get("pb_rmul").unwrap_or(1.0),
+            pb_fa: get("pb_fa")?.unwrap_or(0.0),
+            pb_mcf: get("pb_mcf")?.unwrap_or(1.0),
+            pb_rmul: get("pb_rmul")?.unwrap_or(1.0),
         };
         law.validate()?;
         Ok(law)
@@ -271,8 +263,7 @@ impl ParallelBondLaw {
         }
         check("pb_ten", self.pb_ten, self.pb_ten >= 0.0, ">= 0 (Pa)")?;
         check("pb_coh", self.pb_coh, self.pb_coh >= 0.0, ">= 0 (Pa)")?;
-        let fa = self.pb_fa;
-        check("pb_fa", fa, (0.0..90.0).contains(&fa), "in [0, 90) degrees")?;
+        check_angle(LAW, "pb_fa", self.pb_fa)?;
         let mcf = self.pb_mcf;
         check("pb_mcf", mcf, (0.0..=1.0).contains(&mcf), "in [0, 1]")?;
         check("pb_rmul", self.pb_rmul, self.pb_rmul > 0.0, "> 0")?;
@@ -312,7 +303,7 @@ impl ParallelBondLaw {
         let mode = if sigma >= self.pb_ten {
             CrackMode::Tension
         } else {
-            let tan_fa = self.pb_fa.to_radians().tan();
+            let tan_fa = self.pb_fa.tan();
             let tau_c = shear_strength(self.pb_coh, self.pb_ten, tan_fa, mean_tension);
             if tau < tau_c {
                 return None;

@@ -1,17 +1,15 @@
 //! The parallel bond's hooks: a bond is installed once, on a contact of this law only.
 
 use super::*;
+use crate::contact::params::to_params;
 
 fn law() -> ParallelBondLaw {
-    let p: Vec<(String, f64)> = [
+    let p = to_params(&[
         ("kn", 1e6),
         ("pb_kn", 1e12),
         ("pb_ten", 1e6),
         ("pb_coh", 1e6),
-    ]
-    .iter()
-    .map(|(n, v)| (n.to_string(), *v))
-    .collect();
+    ]);
     ParallelBondLaw::from_params(&p).unwrap()
 }
 
@@ -34,7 +32,7 @@ fn a_bond_is_installed_once_with_zero_force() {
 
 #[test]
 fn missing_strengths_are_errors() {
-    let p = vec![("kn".to_string(), 1e6), ("pb_kn".to_string(), 1e12)];
+    let p = to_params(&[("kn", 1e6), ("pb_kn", 1e12)]);
     let e = ParallelBondLaw::from_params(&p).unwrap_err().to_string();
     assert!(e.contains("linear_pbond.pb_ten"), "{e}");
 }

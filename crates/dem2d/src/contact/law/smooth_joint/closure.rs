@@ -1,13 +1,13 @@
 //! The smooth joint's closure: how its normal stress follows the closure (linear or
 //! Barton-Bandis), and the two ways the closure is measured.
 //!
-//! Closure modes (`sj_geom`). 0, the default, is the incremental closure of `mod.rs` (PFC's). It
+//! Closure modes (`sj_geom`). Off, the default, is the incremental closure of `mod.rs` (PFC's). It
 //! has an artifact when two jointed blocks slide past each other: contacts are continually renewed,
 //! and a pair that meets laterally while the blocks interpenetrate by D starts at delta = 0 and
 //! keeps ~0 while its discs slide parallel to the joint, so it carries nothing and the blocks must
 //! sink further for new contacts to take load (a cumulative contraction of about sigma / (kn phi)
 //! per contact lifetime, phi the share of the joint in contact; docs/models/smooth_joint.md has the
-//! lab numbers). 1 is the geometric (flat-surface) closure: the overlap of the two discs' extents
+//! lab numbers). On, it is the geometric (flat-surface) closure: the overlap of the two discs' extents
 //! along n_j,
 //!   delta = r_a + r_b - (x_b - x_a) . n_j + c,
 //! where c is the closure the contact has added on its own: the dilation tan(psi) ds summed since

@@ -45,14 +45,14 @@ impl LawHooks for SmoothJointLaw {
         if self.mobilised {
             return Err(Error::invalid(
                 format!("wall law {name}"),
-                "is a smooth joint with the mobilised start (sj_mob = 1), which needs a \
+                "is a smooth joint with the mobilised start (sj_mob = true), which needs a \
                  pair's lateral window across the joint; a wall contact has none",
             ));
         }
         if self.geometric {
             return Err(Error::invalid(
                 format!("wall law {name}"),
-                "is a smooth joint with geometric closure (sj_geom = 1), which needs two \
+                "is a smooth joint with geometric closure (sj_geom = true), which needs two \
                  discs' extents along the joint normal; a wall has none",
             ));
         }

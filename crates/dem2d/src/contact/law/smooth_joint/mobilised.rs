@@ -1,4 +1,4 @@
-//! Mobilised start (`sj_mob = 1`; off by default, and then nothing below runs). A pair that starts
+//! Mobilised start (`sj_mob = true`; off by default, and then nothing below runs). A pair that starts
 //! to carry load starts with no shear force and needs mu sigma / ks of slip to reach its friction
 //! limit; when that is longer than a pair lives (its lateral window, ~sqrt(2 (r_a + r_b) D) in
 //! geometric mode), a sliding joint's contacts part before they are mobilised and the joint slides

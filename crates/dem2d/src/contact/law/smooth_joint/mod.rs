@@ -49,7 +49,8 @@ mod tests;
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::interface::{read_params, Pair};
+use crate::contact::interface::Pair;
+use crate::contact::params::{check_angle, LawParams, Param};
 use crate::error::{Error, Result};
 pub use closure::Closure;
 
@@ -62,19 +63,19 @@ pub struct SmoothJointLaw {
     pub sj_ks: f64,
     /// Friction coefficient mu (>= 0).
     pub sj_fric: f64,
-    /// Dilation angle psi (degrees, [0, 90)).
+    /// Dilation angle psi (rad, [0, pi/2); PFC takes degrees).
     pub sj_da: f64,
     /// Radius multiplier lambda > 0; PFC's default 1 makes the joint section as wide as the
     /// smaller disc.
     pub sj_rmul: f64,
-    /// Bonded strengths: tensile strength sigma_c and cohesion c (Pa), friction angle phi (deg).
+    /// Bonded strengths: tensile strength sigma_c and cohesion c (Pa), friction angle phi (rad).
     pub sj_ten: f64,
     pub sj_coh: f64,
     pub sj_fa: f64,
-    /// Geometric (flat-surface) closure (`sj_geom = 1`) instead of the incremental one.
+    /// Geometric (flat-surface) closure (`sj_geom = true`) instead of the incremental one.
     #[serde(default)]
     pub geometric: bool,
-    /// Mobilised start (`sj_mob = 1`): entry-half pairs keep at least the mean mobilisation.
+    /// Mobilised start (`sj_mob = true`): entry-half pairs keep at least the mean mobilisation.
     #[serde(default)]
     pub mobilised: bool,
     /// The law's mean mobilisation m in [-1, 1] at the last force pass (state, not a parameter:
@@ -145,16 +146,16 @@ pub const PARAMS: &[&str] = &[
 ];
 
 impl SmoothJointLaw {
-    pub fn from_params(params: &[(String, f64)]) -> Result<Self> {
-        let mut slots: Vec<Option<f64>> = vec![None; PARAMS.len()];
-        {
-            let mut spec: Vec<(&str, &mut Option<f64>)> =
-                PARAMS.iter().copied().zip(slots.iter_mut()).collect();
-            read_params(LAW, params, &mut spec)?;
-        }
-        let get = |name: &str| slots[PARAMS.iter().position(|n| *n == name).unwrap_or(0)];
-        let bb = ["sj_bb_kini", "sj_bb_vm", "sj_bb_kwall", "sj_bb_dmax"].map(get);
-        let closure = match (get("sj_kn"), bb) {
+    pub fn from_params(params: &[(String, Param)]) -> Result<Self> {
+        let p = LawParams::new(LAW, params, PARAMS)?;
+        let get = |name: &str| p.number(name);
+        let bb = [
+            get("sj_bb_kini")?,
+            get("sj_bb_vm")?,
+            get("sj_bb_kwall")?,
+            get("sj_bb_dmax")?,
+        ];
+        let closure = match (get("sj_kn")?, bb) {
             (Some(kn), [None, None, None, None]) => Closure::Linear { kn },
             (None, [Some(kini), Some(vm), Some(kwall), Some(dmax)]) => Closure::BartonBandis {
                 kini,
@@ -179,44 +180,19 @@ impl SmoothJointLaw {
         };
         let law = SmoothJointLaw::new(
             closure,
-            get("sj_ks").unwrap_or(0.0),
-            get("sj_fric").unwrap_or(0.0),
-            get("sj_da").unwrap_or(0.0),
-            get("sj_rmul").unwrap_or(1.0),
+            get("sj_ks")?.unwrap_or(0.0),
+            get("sj_fric")?.unwrap_or(0.0),
+            get("sj_da")?.unwrap_or(0.0),
+            get("sj_rmul")?.unwrap_or(1.0),
             [
-                get("sj_ten").unwrap_or(0.0),
-                get("sj_coh").unwrap_or(0.0),
-                get("sj_fa").unwrap_or(0.0),
+                get("sj_ten")?.unwrap_or(0.0),
+                get("sj_coh")?.unwrap_or(0.0),
+                get("sj_fa")?.unwrap_or(0.0),
             ],
         );
         let law = SmoothJointLaw {
-            geometric: match get("sj_geom") {
-                None => false,
-                Some(0.0) => false,
-                Some(1.0) => true,
-                Some(m) => {
-                    return Err(Error::invalid(
-                        format!("{LAW}.sj_geom"),
-                        format!(
-                            "{m} must be 0 (incremental closure) or 1 (geometric closure: the \
-                             discs' extent overlap along the joint normal)"
-                        ),
-                    ))
-                }
-            },
-            mobilised: match get("sj_mob") {
-                None | Some(0.0) => false,
-                Some(1.0) => true,
-                Some(m) => {
-                    return Err(Error::invalid(
-                        format!("{LAW}.sj_mob"),
-                        format!(
-                            "{m} must be 0 (new contacts start with no shear force) or 1 (new \
-                             contacts take the joint's mean mobilisation)"
-                        ),
-                    ))
-                }
-            },
+            geometric: p.flag("sj_geom")?,
+            mobilised: p.flag("sj_mob")?,
             ..law
         };
         law.validate()?;
@@ -245,8 +221,8 @@ impl SmoothJointLaw {
             geometric: false,
             mobilised: false,
             mob: 0.0,
-            tan_psi: sj_da.to_radians().tan(),
-            tan_phi: strength[2].to_radians().tan(),
+            tan_psi: sj_da.tan(),
+            tan_phi: strength[2].tan(),
         }
     }
 
@@ -278,9 +254,8 @@ impl SmoothJointLaw {
         }
         check("sj_ks", self.sj_ks, self.sj_ks >= 0.0, ">= 0 (Pa/m)")?;
         check("sj_fric", self.sj_fric, self.sj_fric >= 0.0, ">= 0")?;
-        let (da, fa) = (self.sj_da, self.sj_fa);
-        check("sj_da", da, (0.0..90.0).contains(&da), "in [0, 90) degrees")?;
-        check("sj_fa", fa, (0.0..90.0).contains(&fa), "in [0, 90) degrees")?;
+        check_angle(LAW, "sj_da", self.sj_da)?;
+        check_angle(LAW, "sj_fa", self.sj_fa)?;
         check("sj_rmul", self.sj_rmul, self.sj_rmul > 0.0, "> 0")?;
         check("sj_ten", self.sj_ten, self.sj_ten >= 0.0, ">= 0 (Pa)")?;
         check("sj_coh", self.sj_coh, self.sj_coh >= 0.0, ">= 0 (Pa)")?;

@@ -2,13 +2,11 @@
 
 use super::*;
 use crate::contact::interface::{ContactLaw, LawHooks};
+use crate::contact::params::{to_params, Param};
 
-fn law(extra: &[(&str, f64)]) -> SmoothJointLaw {
-    let p: Vec<(String, f64)> = [("sj_kn", 1e12), ("sj_ks", 1e12), ("sj_fric", 0.5)]
-        .iter()
-        .chain(extra)
-        .map(|(n, v)| (n.to_string(), *v))
-        .collect();
+fn law(extra: &[(&str, Param)]) -> SmoothJointLaw {
+    let mut p = to_params(&[("sj_kn", 1e12), ("sj_ks", 1e12), ("sj_fric", 0.5)]);
+    p.extend(to_params(extra));
     SmoothJointLaw::from_params(&p).unwrap()
 }
 
@@ -25,7 +23,7 @@ fn state(delta: f64, fs: f64, bonded: bool) -> SmoothJointState {
 
 #[test]
 fn the_mobilisation_is_the_mean_over_loaded_unbonded_contacts() {
-    let mut l = law(&[("sj_mob", 1.0)]);
+    let mut l = law(&[("sj_mob", true.into())]);
     assert!(l.after_force_pass_wanted());
     let states = [
         state(1e-9, 0.4, false),
@@ -47,9 +45,13 @@ fn the_mobilisation_is_the_mean_over_loaded_unbonded_contacts() {
 #[test]
 fn walls_refuse_the_mobilised_start_and_the_geometric_closure() {
     assert!(law(&[]).check_wall_use("j").is_ok());
-    let e = law(&[("sj_mob", 1.0)]).check_wall_use("j").unwrap_err();
+    let e = law(&[("sj_mob", true.into())])
+        .check_wall_use("j")
+        .unwrap_err();
     assert!(e.to_string().contains("wall law j") && e.to_string().contains("sj_mob"));
-    let e = law(&[("sj_geom", 1.0)]).check_wall_use("j").unwrap_err();
+    let e = law(&[("sj_geom", true.into())])
+        .check_wall_use("j")
+        .unwrap_err();
     assert!(e.to_string().contains("sj_geom"));
 }
 
@@ -67,7 +69,7 @@ fn a_joint_is_bonded_once_and_is_a_joints_law() {
 
 #[test]
 fn a_new_section_keeps_the_shear_stress() {
-    let l = law(&[("sj_rmul", 0.5)]);
+    let l = law(&[("sj_rmul", 0.5.into())]);
     assert_eq!(l.natural_section(1e-3, 2e-3), Some(2.0 * 0.5 * 1e-3));
     let mut s = state(1e-9, 0.4, false);
     l.set_section(&mut s, 4e-3);
