@@ -1,6 +1,8 @@
 """python/jointlab/_core.pyi is the compiled module's: the same names, the same parameters in
 the same order with the same defaults, the same read-only and writable properties. The stub is
-what editors and type checkers see; this test keeps it from drifting from the bindings."""
+what editors and type checkers see; the stub generator writes it from the bindings
+(`cargo run -p jointlab-py --bin stub_gen`), and this test fails when the bindings changed and
+it was not run again."""
 
 import ast
 import inspect
@@ -43,7 +45,7 @@ def stub_members(cls: ast.ClassDef) -> tuple[dict[str, ast.FunctionDef], set[str
 def stub_parameters(fn: ast.FunctionDef) -> list[tuple[str, str, str | None]]:
     """(name, kind, default as source text) of each parameter after self."""
     a = fn.args
-    positional = a.args[1:] if a.args and a.args[0].arg == "self" else a.args
+    positional = a.args[1:] if a.args and a.args[0].arg in ("self", "cls") else a.args
     defaults = [None] * (len(positional) - len(a.defaults)) + [ast.unparse(d) for d in a.defaults]
     out = [(p.arg, "positional", d) for p, d in zip(positional, defaults, strict=True)]
     kw = [None if d is None else ast.unparse(d) for d in a.kw_defaults]
@@ -89,7 +91,7 @@ def test_module_names_are_the_stubs():
 def test_world_members_are_the_stubs():
     methods, props, setters = stub_members(stub_class("World"))
     runtime = {n for n in dir(_core.World) if not n.startswith("_")}
-    assert runtime == set(methods) - {"__init__", "__len__"} | props
+    assert runtime == set(methods) - {"__new__", "__len__", "__reduce__", "__repr__"} | props
     kinds = {n: type(inspect.getattr_static(_core.World, n)).__name__ for n in runtime}
     assert {n for n, k in kinds.items() if k == "getset_descriptor"} == props
 
@@ -106,7 +108,7 @@ def test_world_method_parameters_are_the_stubs(name):
 
 
 def test_constructor_parameters_are_the_stubs():
-    stub = stub_parameters(stub_members(stub_class("World"))[0]["__init__"])
+    stub = stub_parameters(stub_members(stub_class("World"))[0]["__new__"])
     runtime = runtime_parameters(_core.World)
     assert [(n, k) for n, k, _ in stub] == [(n, k) for n, k, _ in runtime]
     for (n, _, s), (_, _, r) in zip(stub, runtime, strict=True):

@@ -2,24 +2,25 @@
 //! stopped by the blow-up guard is `UnstableError` (a `RuntimeError`), and checkpoint problems
 //! are `CheckpointError` (an `OSError`).
 
-use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+// pyo3's macro, which also records the exception for the type stub.
+use pyo3_stub_gen::create_exception;
 
 create_exception!(
-    _core,
+    jointlab._core,
     EngineError,
     PyValueError,
     "Invalid input to the DEM engine."
 );
 create_exception!(
-    _core,
+    jointlab._core,
     UnstableError,
     PyRuntimeError,
     "The blow-up guard stopped the run."
 );
 create_exception!(
-    _core,
+    jointlab._core,
     CheckpointError,
     PyOSError,
     "A checkpoint could not be written or read."

@@ -5,17 +5,20 @@ use dem2d::{fix, NormalMode, Param, Params, TimeStep, World};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict};
+use pyo3_stub_gen::derive::{gen_stub_pyclass, gen_stub_pymethods};
 
 use crate::arrays::{groups_or_zero, pairs_array, per_particle, points, vec1, xy_array};
 use crate::bonds;
 use crate::errors::{invalid, to_py};
 use crate::{measure, views};
 
+#[gen_stub_pyclass]
 #[pyclass(module = "jointlab._core", name = "World")]
 pub struct PyWorld {
     inner: World,
 }
 
+#[gen_stub_pymethods]
 #[pymethods]
 impl PyWorld {
     /// Build a world from disc centres (N, 2) in m, radii (N,) in m and density in kg/m^3
@@ -27,6 +30,7 @@ impl PyWorld {
     fn new(
         positions: PyReadonlyArray2<'_, f64>,
         radii: PyReadonlyArray1<'_, f64>,
+        #[gen_stub(override_type(type_repr = "builtins.float | numpy.typing.NDArray[numpy.float64] | None", imports = ("builtins", "numpy", "numpy.typing")))]
         density: Option<&Bound<'_, PyAny>>,
         groups: Option<PyReadonlyArray1<'_, i64>>,
         local_damping: f64,
@@ -61,6 +65,7 @@ impl PyWorld {
         &mut self,
         positions: PyReadonlyArray2<'_, f64>,
         radii: PyReadonlyArray1<'_, f64>,
+        #[gen_stub(override_type(type_repr = "builtins.float | numpy.typing.NDArray[numpy.float64] | None", imports = ("builtins", "numpy", "numpy.typing")))]
         density: Option<&Bound<'_, PyAny>>,
         groups: Option<PyReadonlyArray1<'_, i64>>,
     ) -> PyResult<usize> {
@@ -91,6 +96,7 @@ impl PyWorld {
         &mut self,
         name: &str,
         kind: &str,
+        #[gen_stub(override_type(type_repr = "builtins.float | builtins.bool", imports = ("builtins")))]
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<u16> {
         let mut list: Vec<(String, Param)> = Vec::new();
@@ -190,6 +196,7 @@ impl PyWorld {
 
     /// The servo's state at its last update: measured and target stress (Pa), delta_n (m,
     /// dilation positive), velocity (m/s), enabled.
+    #[gen_stub(override_return_type(type_repr = "dict[builtins.str, typing.Any]", imports = ("builtins", "typing")))]
     fn servo<'py>(&self, py: Python<'py>, servo: usize) -> PyResult<Bound<'py, PyDict>> {
         views::servo_dict(py, &self.inner, servo)
     }
@@ -439,6 +446,7 @@ impl PyWorld {
     /// `a` is the wall index) as a dict of arrays: a, b, law, normal_force (compression
     /// positive), shear_force, force (on b, (M, 2)), point ((M, 2)).
     #[pyo3(signature = (walls=false))]
+    #[gen_stub(override_return_type(type_repr = "dict[builtins.str, numpy.typing.NDArray[typing.Any]]", imports = ("builtins", "numpy.typing", "typing")))]
     fn contacts<'py>(&self, py: Python<'py>, walls: bool) -> PyResult<Bound<'py, PyDict>> {
         views::contacts_dict(py, &self.inner, walls)
     }
@@ -485,6 +493,7 @@ impl PyWorld {
     /// side-2 particles by side 1, N/m), normal (compression positive) and shear (along the
     /// polyline's direction) in each contact's joint frame, and counts contacts, smooth, other
     /// (not the joint's law: interlocking), bonded. Open smooth joints are not counted.
+    #[gen_stub(override_return_type(type_repr = "dict[builtins.str, typing.Any]", imports = ("builtins", "typing")))]
     fn joint_contact_sum<'py>(
         &self,
         py: Python<'py>,
@@ -496,6 +505,7 @@ impl PyWorld {
     /// Potyondy & Cundall measurement circles of `radius` (m) at `centres` ((N, 2), m): a dict
     /// of arrays, one entry per circle: sxx, syy, sxy (Pa, compression positive), porosity,
     /// coordination (contacts per particle) and count (particles with centres inside).
+    #[gen_stub(override_return_type(type_repr = "dict[builtins.str, numpy.typing.NDArray[typing.Any]]", imports = ("builtins", "numpy.typing", "typing")))]
     fn measure_stress<'py>(
         &self,
         py: Python<'py>,
@@ -526,12 +536,14 @@ impl PyWorld {
     /// The crack log, one entry per bond failure, as a dict of arrays: time, step, x, y, mode
     /// (0 tension, 1 shear), a, b, width (2R, m), normal_stress (Pa, compression positive),
     /// shear_stress (Pa).
+    #[gen_stub(override_return_type(type_repr = "dict[builtins.str, numpy.typing.NDArray[typing.Any]]", imports = ("builtins", "numpy.typing", "typing")))]
     fn cracks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         bonds::cracks_dict(py, &self.inner)
     }
 
     /// Energy terms (J/m): kinetic, strain, friction, damping, dashpot (dissipated), boundary
     /// and body (work done on the particles by walls and gravity), balance.
+    #[gen_stub(override_return_type(type_repr = "dict[builtins.str, builtins.float]", imports = ("builtins")))]
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         views::energy_dict(py, &self.inner)
     }
@@ -565,7 +577,7 @@ impl PyWorld {
     }
 
     #[staticmethod]
-    fn from_bytes(data: &[u8]) -> PyResult<Self> {
+    fn from_bytes(#[gen_stub(override_type(type_repr = "bytes"))] data: &[u8]) -> PyResult<Self> {
         Ok(PyWorld {
             inner: World::from_bytes(data).map_err(to_py)?,
         })
