@@ -7,7 +7,7 @@ import importlib
 import typer
 
 # One module per family; add a name here when a family lands.
-FAMILIES: list[str] = ["profile", "lab", "shear", "schema"]
+FAMILIES: list[str] = ["profile", "lab", "shear", "schema", "validate"]
 
 
 def register_all(app: typer.Typer) -> None:
