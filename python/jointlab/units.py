@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass
 from typing import Annotated, Any
 
-from pydantic import BeforeValidator, GetJsonSchemaHandler
+from pydantic import BeforeValidator, GetJsonSchemaHandler, PlainSerializer
 from pydantic_core import CoreSchema
 
 from jointlab.errors import JointlabError
@@ -183,6 +183,11 @@ class _QuantitySchema:
 
 
 def _quantity(kind: str) -> Any:
+    if kind == "angle":
+        # A bare number reads as degrees, so an angle is written back (config.toml) with its
+        # unit: read again it is the same radians, bit for bit, and a resume sees the same run.
+        rad = PlainSerializer(lambda v: f"{v!r} rad", return_type=str, when_used="json")
+        return Annotated[float, _validator(kind), _QuantitySchema(kind), rad]
     return Annotated[float, _validator(kind), _QuantitySchema(kind)]
 
 

@@ -2,6 +2,7 @@
 resumes to the history of an uninterrupted one."""
 
 import copy
+import json
 
 import pandas as pd
 import pytest
@@ -104,11 +105,21 @@ def test_resume_after_a_kill_gives_the_uninterrupted_history(box, tmp_path, monk
         run_shear(cfg, killed, progress=False)
     monkeypatch.setattr(shear_mod.ShearLoop, "row", real_row)
     assert (killed / "checkpoint" / "state.json").exists()
+    # config.toml edited after the start (1 -> 2 MPa): refused, naming the field, nothing touched.
+    toml = killed / "config.toml"
+    started = toml.read_text()
+    toml.write_text(started.replace("stress = 1000000.0", "stress = 2000000.0", 1))
+    err = fails(capsys, ["resume", str(killed)])
+    assert "normal.stress: 1000000.0 -> 2000000.0" in err, err
+    assert "resumed_utc" not in json.loads((killed / "provenance.json").read_text())
+    toml.write_text(started)
     # The CLI path: `jointlab resume DIR`.
     with pytest.raises(SystemExit) as e:
         main(["resume", str(killed), "--quiet"])
     assert e.value.code == 0
     assert "report:" in capsys.readouterr().out
+    prov = json.loads((killed / "provenance.json").read_text())
+    assert prov["resumed_utc"] >= prov["created_utc"]
     a = pd.read_csv(tmp_path / "straight" / "history.csv")
     b = pd.read_csv(killed / "history.csv")
     pd.testing.assert_frame_equal(a, b, check_exact=True)

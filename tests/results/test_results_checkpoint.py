@@ -3,6 +3,7 @@ resumes to exactly the history, snapshots and final state of a run that was neve
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -24,11 +25,10 @@ def drive(out: str, resume: bool = False, die_after: int | None = None) -> None:
     """A miniature lab test: the loop every lab procedure runs. ``die_after`` ends the process
     abruptly (no cleanup, no buffered output flushed), as a kill would."""
     run = RunFolder(out, resume=resume)
+    run.begin({"test": "box", "blocks": BLOCKS}, seed=0, threads=1)
     ckpt = Checkpointer(run, every_seconds=1e9)  # saves only where forced, for a fixed schedule
     loaded = ckpt.load()
     if loaded is None:
-        run.write_config({"test": "box", "blocks": BLOCKS})
-        run.write_provenance(seed=0, threads=1)
         world, state = box_world(), {"block": 0, "peak_force_n_per_m": float("nan")}
     else:
         world, state = loaded
@@ -108,21 +108,114 @@ def test_checkpoint_files_stay_consistent(tmp_path):
     ckpt = Checkpointer(run, every_seconds=3600)
     w = box_world()
     assert not ckpt.maybe_save(w, {"x": 1})  # not due yet
+    named = []
     for k in range(3):
         w.cycle(10)
         ckpt.save(w, {"x": k, "v": np.float64(0.5)})
         state = json.loads(run.path("checkpoint/state.json").read_text())
+        named.append(state["world_file"])
         worlds = sorted(p.name for p in run.path("checkpoint").glob("*.ckpt"))
-        assert worlds == [state["world_file"]] and state["step"] == w.step  # old one removed
+        # the last two kept, older ones removed; state.previous.json names the one before
+        assert worlds == named[-2:] and state["step"] == w.step
+        if k:
+            previous = json.loads(run.path("checkpoint/state.previous.json").read_text())
+            assert previous["world_file"] == named[-2] and previous["step"] == w.step - 10
     back = RunFolder(tmp_path / "r", resume=True)
     world, st = Checkpointer(back).load()
     assert st == {"x": 2, "v": 0.5} and world.state_checksum() == w.state_checksum()
     # a fresh (not resuming) folder never loads a checkpoint
     assert Checkpointer(RunFolder(tmp_path / "new")).load() is None
-    # a world file swapped by hand is refused
-    other = box_world()
-    other.save(run.path("checkpoint") / state["world_file"])
-    with pytest.raises(ResultsError, match="step 0 but state.json says 30"):
-        Checkpointer(RunFolder(tmp_path / "r", resume=True)).load()
+    # a world file swapped by hand (a complete world, another step) is refused by its checksum,
+    # and the previous checkpoint is used
+    box_world().save(run.path("checkpoint") / state["world_file"])
+    with pytest.warns(UserWarning, match="damaged.*previous checkpoint \\(step 20"):
+        world, st = Checkpointer(RunFolder(tmp_path / "r", resume=True)).load()
+    assert st["x"] == 1 and world.step == 20
     with pytest.raises(ResultsError, match="every_seconds"):
         Checkpointer(run, every_seconds=0)
+
+
+def flip_byte(path: Path, at: float = 0.5) -> None:
+    data = bytearray(path.read_bytes())
+    data[int(at * len(data))] ^= 0x01
+    path.write_bytes(bytes(data))
+
+
+def killed_after_two_checkpoints(tmp_path) -> tuple[Path, dict, dict]:
+    """A run killed at block 10, past its checkpoints at blocks 4 and 8: (folder, newest state,
+    previous state)."""
+    killed = tmp_path / "killed"
+    assert run_in_subprocess(killed, die_after=10) == 9
+    newest = json.loads((killed / "checkpoint" / "state.json").read_text())
+    previous = json.loads((killed / "checkpoint" / "state.previous.json").read_text())
+    assert newest["state"]["block"] == 8 and previous["state"]["block"] == 4
+    return killed, newest, previous
+
+
+def test_a_flipped_byte_falls_back_to_the_previous_checkpoint(tmp_path):
+    killed, newest, _ = killed_after_two_checkpoints(tmp_path)
+    flip_byte(killed / "checkpoint" / newest["world_file"])
+    with pytest.warns(UserWarning, match=r"world-000002.ckpt is damaged.*\(step 400"):
+        drive(str(killed), resume=True)
+    drive(str(tmp_path / "straight"))
+    straight = tmp_path / "straight"
+    assert (killed / "history.csv").read_bytes() == (straight / "history.csv").read_bytes()
+    assert json.loads((killed / "final.json").read_text()) == json.loads(
+        (straight / "final.json").read_text()
+    )
+    for kind in ("particles", "contacts", "cracks", "walls"):
+        assert read_pvd(killed / f"{kind}.pvd") == read_pvd(straight / f"{kind}.pvd")
+    prov = json.loads((killed / "provenance.json").read_text())
+    assert prov["resumed_utc"] >= prov["created_utc"]
+
+
+def test_a_damaged_state_is_refused_and_the_previous_used(tmp_path):
+    killed, newest, _ = killed_after_two_checkpoints(tmp_path)
+    state = killed / "checkpoint" / "state.json"
+    # A flip that still parses: one digit of the history's byte count.
+    text = state.read_text()
+    count = str(newest["tracked"]["history:history"]["bytes"])
+    state.write_text(text.replace(count, str(int(count) + 1), 1))
+    run = RunFolder(killed, resume=True)
+    with pytest.warns(UserWarning, match="state.json is damaged"):
+        _, st = Checkpointer(run).load()
+    assert st["block"] == 4
+
+
+def test_no_good_checkpoint_left_is_refused(tmp_path):
+    killed, newest, previous = killed_after_two_checkpoints(tmp_path)
+    folder = killed / "checkpoint"
+    flip_byte(folder / newest["world_file"])
+    flip_byte(folder / previous["world_file"], at=0.9)
+    with pytest.raises(ResultsError, match="no usable checkpoint.*damaged.*damaged.*--overwrite"):
+        Checkpointer(RunFolder(killed, resume=True)).load()
+    # Both states gone, the worlds left: the message is about the missing state, nothing else.
+    (folder / "state.json").unlink()
+    (folder / "state.previous.json").unlink()
+    with pytest.raises(ResultsError, match="state.json is missing.*state.previous.json is missing"):
+        Checkpointer(RunFolder(killed, resume=True)).load()
+    # A resumed folder must choose its checkpoint before cutting its histories.
+    with pytest.raises(ResultsError, match="after Checkpointer.load"):
+        RunFolder(killed, resume=True).history()
+
+
+def test_resume_refuses_a_changed_config_or_engine(tmp_path, monkeypatch):
+    killed, _, _ = killed_after_two_checkpoints(tmp_path)
+    before = (killed / "history.csv").read_bytes()
+    with pytest.raises(ResultsError, match=r"config.toml changed.*blocks: 12 -> 13") as e:
+        RunFolder(killed, resume=True).begin({"test": "box", "blocks": 13})
+    assert len(str(e.value).splitlines()) == 1
+    with pytest.raises(ResultsError, match=r"scale: \(absent\) -> 2"):
+        RunFolder(killed, resume=True).begin({"test": "box", "blocks": BLOCKS, "scale": 2})
+    # threads do not change the results: another count resumes
+    RunFolder(killed, resume=True).begin({"test": "box", "blocks": BLOCKS, "threads": 4})
+    import jointlab
+
+    was = jointlab.__version__
+    monkeypatch.setattr(jointlab, "__version__", "99.0")
+    changed = rf"another engine.*jointlab_version: \"{re.escape(was)}\" -> \"99.0\""
+    with pytest.raises(ResultsError, match=changed):
+        RunFolder(killed, resume=True).begin({"test": "box", "blocks": BLOCKS})
+    # A refused resume touched nothing.
+    assert (killed / "history.csv").read_bytes() == before
+    assert "resumed_utc" not in json.loads((killed / "provenance.json").read_text())

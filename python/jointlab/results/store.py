@@ -4,9 +4,10 @@
 provenance.json, histories (CSV as rows arrive, Parquet on close), tables such as cracks.csv and
 summary.json. Everything is SI; column names carry their unit (``shear_stress_pa``).
 
-Resuming: a folder opened with ``resume=True`` reads the last checkpoint's state (written by
-:class:`jointlab.results.checkpoint.Checkpointer`) and every history or snapshot series opened on
-it is cut back to what it held at that checkpoint, so the resumed run appends exactly the rows an
+Resuming: a folder opened with ``resume=True`` checks that its config and the engine are those
+the run started with (:meth:`RunFolder.begin`); :class:`jointlab.results.checkpoint.Checkpointer`
+then chooses the checkpoint to continue from, and every history or snapshot series opened on it
+is cut back to what it held at that checkpoint, so the resumed run appends exactly the rows an
 uninterrupted run would have written after it.
 """
 
@@ -30,20 +31,14 @@ from typing import Any
 
 import numpy as np
 
-from jointlab.results.files import (
-    ResultsError,
-    atomic_write,
-    check_lengths,
-    drop_none,
-    to_plain,
-)
+from jointlab.results.files import ResultsError, atomic_write, check_lengths, to_plain
+from jointlab.results.fingerprint import check_unchanged, config_record, fingerprint
 
 #: Bumped when the layout of a run folder changes in a way readers must know about.
 RUN_FOLDER_FORMAT = 1
 #: Files whose presence marks a folder as a jointlab run folder (safe to overwrite or resume).
 _MARKERS = ("config.toml", "provenance.json")
 CHECKPOINT_DIR = "checkpoint"
-STATE_FILE = "state.json"
 
 
 def _git_revision(folder: Path) -> tuple[str | None, bool | None]:
@@ -191,7 +186,10 @@ class RunFolder:
         self.root = Path(path).expanduser().absolute()
         self.resuming = resume
         self._tracked: dict[str, Any] = {}
+        # The checkpoint a resume continues from: set by Checkpointer.load (None: there was none).
         self.checkpoint_state: dict[str, Any] | None = None
+        self.checkpoint_loaded = False
+        self._config_record: dict[str, Any] | None = None
         if self.root.exists() and not self.root.is_dir():
             raise ResultsError(f"run folder {self.root} is a file, not a folder")
         contents = sorted(self.root.iterdir()) if self.root.exists() else []
@@ -202,7 +200,6 @@ class RunFolder:
                     f"nothing to resume in {self.root}: it holds no config.toml or"
                     " provenance.json (start the run with --out instead)"
                 )
-            self.checkpoint_state = read_checkpoint_state(self.root)
         elif contents:
             if not overwrite:
                 raise ResultsError(
@@ -230,18 +227,41 @@ class RunFolder:
 
     # -- config and provenance -----------------------------------------------------------------
 
+    def begin(
+        self, config: Any, *, seed: int | None = None, threads: int | None = None, **extra: Any
+    ) -> None:
+        """Start the run: a new run writes config.toml and provenance.json; a resumed one
+        checks that ``config`` (read back from its config.toml) and the engine are those it
+        started with (:func:`~jointlab.results.fingerprint.check_unchanged`, raising
+        ResumeRefused naming what changed), before anything in the folder is touched."""
+        if not self.resuming:
+            self.write_config(config)
+            self.write_provenance(seed=seed, threads=threads, **extra)
+            return
+        record = config_record(config)
+        has_provenance = self.path("provenance.json").exists()
+        check_unchanged(
+            self.root, self.read_json("provenance.json") if has_provenance else {}, record
+        )
+        self._config_record = record
+
+    def mark_resumed(self) -> None:
+        """Book ``resumed_utc`` (now) in provenance.json: called once a resume has a checkpoint
+        to continue from, so the folder never claims a resume that did not happen."""
+        if self.path("provenance.json").exists():
+            info = self.read_json("provenance.json")
+            info["resumed_utc"] = datetime.now(UTC).isoformat(timespec="seconds")
+            self.write_json("provenance.json", info)
+
     def write_config(self, config: Any, name: str = "config.toml") -> Path:
         """The resolved config, SI values, as TOML. Takes a pydantic model or a dict; None
-        values are left out (TOML has no null)."""
+        values are left out (TOML has no null). provenance.json, written after it, records
+        it and its hash for a resume to check."""
         import tomli_w
 
-        if hasattr(config, "model_dump"):
-            data = config.model_dump(mode="json")
-        elif isinstance(config, Mapping):
-            data = dict(config)
-        else:
-            raise ResultsError(f"config must be a pydantic model or a dict, not {type(config)}")
-        data = drop_none(to_plain(data))
+        data = config_record(config)
+        if name == "config.toml":
+            self._config_record = data
         return atomic_write(self.path(name), tomli_w.dumps(data))
 
     def read_config(self, name: str = "config.toml") -> dict[str, Any]:
@@ -279,6 +299,8 @@ class RunFolder:
             info["engine_parallel"] = bool(engine.PARALLEL)
         except ImportError:
             pass
+        if self._config_record is not None:
+            info |= fingerprint(self._config_record)
         if self.resuming:
             info["resumed_utc"] = info.pop("created_utc")
             old = self.read_json("provenance.json") if self.path("provenance.json").exists() else {}
@@ -292,10 +314,7 @@ class RunFolder:
         """A :class:`History` writing ``name.csv`` (and ``name.parquet`` on close). When
         resuming, the CSV is cut back to the last checkpoint (or emptied if there was none)."""
         key = f"history:{name}"
-        keep = None
-        if self.resuming:
-            saved = (self.checkpoint_state or {}).get("tracked", {})
-            keep = saved.get(key)
+        keep = self._resume_point(key)
         h = History(self.path(f"{name}.csv"), keep=keep, flush_seconds=flush_seconds)
         self._tracked[key] = h
         return h
@@ -306,12 +325,23 @@ class RunFolder:
         from jointlab.results.vtk import Snapshots
 
         key = f"snapshots:{subdir}"
-        saved = None
-        if self.resuming:
-            saved = (self.checkpoint_state or {}).get("tracked", {}).get(key)
+        saved = self._resume_point(key)
         s = Snapshots(self.root, subdir=subdir, entries=saved)
         self._tracked[key] = s
         return s
+
+    def _resume_point(self, key: str) -> Any:
+        """How far series ``key`` had got at the checkpoint a resume continues from (None on a
+        new run, or when no checkpoint was written)."""
+        if not self.resuming:
+            return None
+        if not self.checkpoint_loaded:
+            # Opening a series cuts it back to the checkpoint: which one must be known first.
+            raise ResultsError(
+                "a resumed run folder opens its histories after Checkpointer.load(), which"
+                " chooses the checkpoint they are cut back to"
+            )
+        return (self.checkpoint_state or {}).get("tracked", {}).get(key)
 
     def _checkpoint_tracked(self) -> dict[str, Any]:
         """Flush every history and series opened on this folder and say how far each got."""
@@ -369,15 +399,3 @@ class RunFolder:
     def read_json(self, name: str) -> Any:
         with open(self.path(name), encoding="utf-8") as f:
             return json.load(f)
-
-
-def read_checkpoint_state(root: Path) -> dict[str, Any] | None:
-    """The last checkpoint's state.json in run folder ``root``, or None if none was written."""
-    path = Path(root) / CHECKPOINT_DIR / STATE_FILE
-    if not path.exists():
-        return None
-    try:
-        with open(path, encoding="utf-8") as f:
-            return json.load(f)
-    except (OSError, json.JSONDecodeError) as e:  # atomic writes make this a foreign file
-        raise ResultsError(f"cannot read checkpoint state {path}: {e}") from e

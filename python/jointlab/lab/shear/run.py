@@ -28,10 +28,10 @@ from jointlab.lab.shear.box import ShearBox, build_shear_box
 from jointlab.lab.shear.config import ShearConfig
 from jointlab.lab.shear.measure import ShearGauge, circle_centres
 from jointlab.lab.shear.results import finish
-from jointlab.results.checkpoint import Checkpointer
+from jointlab.results.checkpoint import Checkpointer, DamagedCheckpoint, checkpoint_files, checksum
 from jointlab.results.files import atomic_write
 from jointlab.results.progress import Progress, StageLog
-from jointlab.results.store import CHECKPOINT_DIR, RunFolder, read_checkpoint_state
+from jointlab.results.store import CHECKPOINT_DIR, RunFolder
 from jointlab.specimen.jointed import build_jointed_specimen
 from jointlab.theory.inertial import QUASI_STATIC_LIMIT
 
@@ -155,6 +155,8 @@ class ShearLoop:
     def write_peak(self, snaps) -> None:
         snaps.write(self.peak_world(), self.state["peak_displacement_m"], "peak", replace=True)
         atomic_write(peak_file(self.root), self.peak_bytes)
+        # Checked when the file is read back, as the checkpoint's own world is.
+        self.state["peak_checksum"] = checksum(self.peak_bytes)
         self.peak_bytes = None
 
     def peak_world(self) -> World | None:
@@ -162,7 +164,15 @@ class ShearLoop:
         if self.peak_bytes is not None:
             return World.from_bytes(self.peak_bytes)
         path = peak_file(self.root)
-        return World.from_bytes(path.read_bytes()) if path.exists() else None
+        if not path.exists():
+            return None
+        data = path.read_bytes()
+        if checksum(data) != self.state.get("peak_checksum"):
+            raise DamagedCheckpoint(
+                f"{path} is damaged (its checksum does not match the one recorded when it was"
+                " written); start the run again with --overwrite"
+            )
+        return World.from_bytes(data)
 
 
 def _setup(cfg: ShearConfig, base_dir: Path | None, progress) -> tuple:
@@ -212,6 +222,7 @@ def _setup(cfg: ShearConfig, base_dir: Path | None, progress) -> tuple:
         "snapshots_done": 0,
         "peak_pa": float("nan"),
         "peak_displacement_m": float("nan"),
+        "peak_checksum": None,
         "stop_reason": "",
         "wall_seconds": 0.0,
         "engine_seconds": 0.0,
@@ -245,9 +256,7 @@ def run_shear(
 ) -> dict:
     """Run the direct shear test into the run folder ``out``; return the summary."""
     run = RunFolder(out, overwrite=overwrite, resume=resume)
-    if not resume:
-        run.write_config(cfg)
-        run.write_provenance(seed=cfg.specimen.seed, threads=cfg.threads, test="shear")
+    run.begin(cfg, seed=cfg.specimen.seed, threads=cfg.threads, test="shear")
     i = cfg.inertial_number()
     if i > QUASI_STATIC_LIMIT:
         warnings.warn(
@@ -292,7 +301,7 @@ def resume_shear(folder, *, progress: bool | None = None) -> dict:
     run_dir = Path(folder)
     if not (run_dir / "config.toml").exists():
         raise JointlabError(f"nothing to resume in {run_dir}: it holds no config.toml")
-    if read_checkpoint_state(run_dir) is None:
+    if not checkpoint_files(run_dir):
         if (run_dir / "summary.json").exists():
             raise JointlabError(f"{run_dir} holds a finished run (summary.json): nothing to resume")
         raise JointlabError(
