@@ -78,9 +78,11 @@ def test_a_failed_run_is_recorded_and_the_others_kept(tmp_path):
         "sn_1MPa": {"ok": True, "summary": ok},
         "sn_2MPa": {"ok": False, "error": "UnstableError: blew up"},
     }
-    summary = write_envelope(tmp_path / "env", cfg, runs, results, overwrite=False)
+    summary = write_envelope(tmp_path / "env", cfg, runs, results)
     assert summary["succeeded"] == 1
     assert summary["failed"] == {"sn_2MPa": "UnstableError: blew up"}
+    assert summary["envelope_runs"] == ["sn_1MPa"]
+    assert summary["envelope_normal_stresses_pa"] == [1e6]
     env = pd.read_csv(tmp_path / "env" / "envelope.csv")
     assert list(env.run) == ["sn_1MPa"]
     assert "mohr_coulomb_cohesion_pa" not in summary  # one stress: nothing to fit

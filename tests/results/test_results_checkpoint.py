@@ -4,6 +4,7 @@ resumes to exactly the history, snapshots and final state of a run that was neve
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -141,19 +142,29 @@ def flip_byte(path: Path, at: float = 0.5) -> None:
     path.write_bytes(bytes(data))
 
 
-def killed_after_two_checkpoints(tmp_path) -> tuple[Path, dict, dict]:
-    """A run killed at block 10, past its checkpoints at blocks 4 and 8: (folder, newest state,
-    previous state)."""
-    killed = tmp_path / "killed"
+@pytest.fixture(scope="module")
+def killed_twice_checkpointed(tmp_path_factory) -> Path:
+    killed = tmp_path_factory.mktemp("two") / "killed"
     assert run_in_subprocess(killed, die_after=10) == 9
+    return killed
+
+
+@pytest.fixture
+def killed_after_two_checkpoints(killed_twice_checkpointed, tmp_path) -> tuple[Path, dict, dict]:
+    """A run killed at block 10, past its checkpoints at blocks 4 and 8 (a copy of one such
+    run): (folder, newest state, previous state)."""
+    killed = tmp_path / "killed"
+    shutil.copytree(killed_twice_checkpointed, killed)
     newest = json.loads((killed / "checkpoint" / "state.json").read_text())
     previous = json.loads((killed / "checkpoint" / "state.previous.json").read_text())
     assert newest["state"]["block"] == 8 and previous["state"]["block"] == 4
     return killed, newest, previous
 
 
-def test_a_flipped_byte_falls_back_to_the_previous_checkpoint(tmp_path):
-    killed, newest, _ = killed_after_two_checkpoints(tmp_path)
+def test_a_flipped_byte_falls_back_to_the_previous_checkpoint(
+    killed_after_two_checkpoints, tmp_path
+):
+    killed, newest, _ = killed_after_two_checkpoints
     flip_byte(killed / "checkpoint" / newest["world_file"])
     with pytest.warns(UserWarning, match=r"world-000002.ckpt is damaged.*\(step 400"):
         drive(str(killed), resume=True)
@@ -169,8 +180,8 @@ def test_a_flipped_byte_falls_back_to_the_previous_checkpoint(tmp_path):
     assert prov["resumed_utc"] >= prov["created_utc"]
 
 
-def test_a_damaged_state_is_refused_and_the_previous_used(tmp_path):
-    killed, newest, _ = killed_after_two_checkpoints(tmp_path)
+def test_a_damaged_state_is_refused_and_the_previous_used(killed_after_two_checkpoints, tmp_path):
+    killed, newest, _ = killed_after_two_checkpoints
     state = killed / "checkpoint" / "state.json"
     # A flip that still parses: one digit of the history's byte count.
     text = state.read_text()
@@ -182,8 +193,8 @@ def test_a_damaged_state_is_refused_and_the_previous_used(tmp_path):
     assert st["block"] == 4
 
 
-def test_no_good_checkpoint_left_is_refused(tmp_path):
-    killed, newest, previous = killed_after_two_checkpoints(tmp_path)
+def test_no_good_checkpoint_left_is_refused(killed_after_two_checkpoints, tmp_path):
+    killed, newest, previous = killed_after_two_checkpoints
     folder = killed / "checkpoint"
     flip_byte(folder / newest["world_file"])
     flip_byte(folder / previous["world_file"], at=0.9)
@@ -199,10 +210,10 @@ def test_no_good_checkpoint_left_is_refused(tmp_path):
         RunFolder(killed, resume=True).history()
 
 
-def test_resume_refuses_a_changed_config_or_engine(tmp_path, monkeypatch):
-    killed, _, _ = killed_after_two_checkpoints(tmp_path)
+def test_resume_refuses_a_changed_config_or_engine(killed_after_two_checkpoints, monkeypatch):
+    killed, _, _ = killed_after_two_checkpoints
     before = (killed / "history.csv").read_bytes()
-    with pytest.raises(ResultsError, match=r"config.toml changed.*blocks: 12 -> 13") as e:
+    with pytest.raises(ResultsError, match=r"config differs.*blocks: 12 -> 13") as e:
         RunFolder(killed, resume=True).begin({"test": "box", "blocks": 13})
     assert len(str(e.value).splitlines()) == 1
     with pytest.raises(ResultsError, match=r"scale: \(absent\) -> 2"):

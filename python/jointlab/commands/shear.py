@@ -12,6 +12,7 @@ from typing import Annotated
 import typer
 
 from jointlab.errors import JointlabError
+from jointlab.lab.shear.cluster import SCHEDULER_TIMEOUT_S
 from jointlab.units import parse_list
 
 DEMO_CONFIG = Path(__file__).resolve().parent.parent / "data" / "demo_shear.toml"
@@ -44,12 +45,26 @@ def shear(
     scheduler: Annotated[
         str | None, typer.Option(help="address of a running Dask scheduler (default: local)")
     ] = None,
+    scheduler_timeout: Annotated[
+        float, typer.Option(help="seconds to wait for --scheduler to answer before giving up")
+    ] = SCHEDULER_TIMEOUT_S,
     workers: Annotated[int | None, typer.Option(help="local Dask workers")] = None,
-    overwrite: Annotated[bool, typer.Option(help="replace an existing run folder")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            help="replace an existing run folder (a sweep: redo every run; without it a sweep"
+            " run again continues where it stopped)"
+        ),
+    ] = False,
     threads: Annotated[int | None, typer.Option(help="engine threads per run")] = None,
     quiet: Annotated[bool, typer.Option(help="no progress line")] = False,
 ) -> None:
-    """Shear the jointed specimen of CONFIG (CNL, or CNS with normal.k_cns)."""
+    """Shear the jointed specimen of CONFIG (CNL, or CNS with normal.k_cns).
+
+    With several normal stresses or stiffnesses, the same command run again over the same
+    --out continues the sweep: unfinished runs resume from their checkpoints, finished ones are
+    kept, and the envelope is rebuilt. Exit code 1 when any run failed (each listed on stderr).
+    """
     from jointlab.config import load_config
     from jointlab.lab.shear.config import ShearConfig
 
@@ -79,13 +94,29 @@ def shear(
         stresses=stresses,
         k_cns=ks,
         scheduler=scheduler,
+        scheduler_timeout=scheduler_timeout,
         workers=workers,
         overwrite=overwrite,
         base_dir=base,
     )
-    typer.echo(f"{summary['succeeded']} of {summary['runs']} runs finished")
+    _print_envelope(summary, out)
+    if summary["failed"]:
+        raise typer.Exit(1)
+
+
+def _print_envelope(summary: dict, out: Path) -> None:
+    done = list(summary["done"].values())
+    how = ", ".join(f"{done.count(k)} {k}" for k in ("ran", "resumed", "kept") if k in done)
+    typer.echo(
+        f"{summary['succeeded']} of {summary['runs']} runs finished" + (f" ({how})" if how else "")
+    )
     for name, err in summary["failed"].items():
-        typer.echo(f"failed: {name}: {err}")
+        typer.echo(f"failed: {name}: {err}", err=True)
+    if not summary["envelope_runs"]:
+        typer.echo("no envelope: no run finished", err=True)
+        return
+    stresses = ", ".join(f"{s / 1e6:g}" for s in summary["envelope_normal_stresses_pa"])
+    typer.echo(f"envelope of {len(summary['envelope_runs'])} runs at {stresses} MPa")
     if "mohr_coulomb_friction_angle_deg" in summary:
         typer.echo(
             f"Mohr-Coulomb: c = {summary['mohr_coulomb_cohesion_pa'] / 1e6:.4g} MPa, "

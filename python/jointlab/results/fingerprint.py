@@ -110,7 +110,7 @@ def check_unchanged(root: Path, provenance: Mapping[str, Any], record: Mapping[s
     root = Path(root)
     if "config_sha256" not in provenance or "engine_format" not in provenance:
         raise ResumeRefused(
-            f"cannot resume {root}: its provenance.json records no config_sha256 (a run folder"
+            f"cannot continue {root}: its provenance.json records no config_sha256 (a run folder"
             " of an older jointlab), so nothing can tell whether config.toml changed; start it"
             " again with --overwrite"
         )
@@ -118,7 +118,7 @@ def check_unchanged(root: Path, provenance: Mapping[str, Any], record: Mapping[s
     changed = differences(provenance["engine_format"], fmt)
     if changed:
         raise ResumeRefused(
-            f"cannot resume {root}: its checkpoint was written by another engine"
+            f"cannot continue {root}: its checkpoint was written by another engine"
             f" ({'; '.join(changed)}); finish it with that version, or start it again with"
             " --overwrite"
         )
@@ -129,6 +129,6 @@ def check_unchanged(root: Path, provenance: Mapping[str, Any], record: Mapping[s
     if len(changed) > LISTED_CHANGES:
         listed += f"; and {len(changed) - LISTED_CHANGES} more"
     raise ResumeRefused(
-        f"cannot resume {root}: config.toml changed since the run started ({listed}); undo the"
-        " edit to resume, or start a new run with the new config"
+        f"cannot continue {root}: its config differs from the one the run started with"
+        f" ({listed}); undo the change to continue it, or start it again with --overwrite"
     )

@@ -5,6 +5,13 @@ distributed, on a local cluster by default or on an existing one (``scheduler``)
 fails is recorded with its error and does not stop the others. ``out/envelope`` then holds the
 peak and residual strengths against normal stress, the Mohr-Coulomb fit of the peaks
 (theory.mohr_coulomb) and the Barton curve (theory.barton) where JRC and JCS are known.
+
+A sweep picks up where it stopped: each task continues its own folder (:func:`continue_run`),
+so the same command run again over the same ``out`` (after a Ctrl-C, a crash, a killed worker)
+resumes the unfinished runs from their checkpoints, keeps the finished ones, starts again the
+ones that stopped before their first checkpoint, and rebuilds the envelope from all of them.
+A task that Dask re-runs on another worker after its first worker died does the same. Only
+``overwrite`` redoes everything.
 """
 
 from __future__ import annotations
@@ -14,9 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from jointlab.errors import JointlabError
+from jointlab.lab.shear.cluster import SCHEDULER_TIMEOUT_S, cores, first_line, open_client
 from jointlab.lab.shear.config import ShearConfig
 from jointlab.results import plots
+from jointlab.results.checkpoint import checkpoint_files
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
 from jointlab.theory.barton import barton_peak_shear_strength
@@ -39,19 +47,37 @@ def variants(
     return out
 
 
-def _one(cfg: ShearConfig, folder: str, overwrite: bool, base_dir) -> dict:
-    """Run in a Dask worker; errors come back as data so one failure loses nothing else."""
+def continue_run(cfg: ShearConfig, folder, *, base_dir=None) -> tuple[str, dict]:
+    """Bring run folder ``folder`` to a finished run of ``cfg``: (what was done, summary).
+
+    - empty or absent: run it ("ran");
+    - a checkpoint: resume it ("resumed"), the config checked against the one it started with;
+    - finished (summary.json, no checkpoint): keep it ("kept"), after the same check;
+    - a run folder that stopped before its first checkpoint: start it again ("ran").
+
+    A folder whose run started with another config is refused (ResumeRefused): only
+    ``--overwrite`` may replace a finished or half-done run by another one."""
     from jointlab.lab.shear.run import run_shear
 
+    root = Path(folder)
+    if not root.exists() or not any(root.iterdir()):
+        return "ran", run_shear(cfg, root, progress=False, base_dir=base_dir)
+    if checkpoint_files(root):
+        return "resumed", run_shear(cfg, root, progress=False, base_dir=base_dir, resume=True)
+    if (root / "summary.json").exists():
+        finished = RunFolder(root, resume=True)
+        finished.begin(cfg)  # refuses a config other than the one it ran with
+        return "kept", finished.read_json("summary.json")
+    return "ran", run_shear(cfg, root, progress=False, base_dir=base_dir, overwrite=True)
+
+
+def _one(cfg: ShearConfig, folder: str, base_dir) -> dict:
+    """Run in a Dask worker; errors come back as data so one failure loses nothing else."""
     try:
-        return {
-            "ok": True,
-            "summary": run_shear(
-                cfg, folder, overwrite=overwrite, progress=False, base_dir=base_dir
-            ),
-        }
+        done, summary = continue_run(cfg, folder, base_dir=base_dir)
+        return {"ok": True, "done": done, "summary": summary}
     except Exception as e:  # noqa: BLE001 - any failure is reported, never lost
-        return {"ok": False, "error": f"{type(e).__name__}: {e}", "trace": traceback.format_exc()}
+        return {"ok": False, "error": first_line(e), "trace": traceback.format_exc()}
 
 
 def run_envelope(
@@ -61,58 +87,65 @@ def run_envelope(
     stresses: list[float] | None = None,
     k_cns: list[float] | None = None,
     scheduler: str | None = None,
+    scheduler_timeout: float = SCHEDULER_TIMEOUT_S,
     workers: int | None = None,
     overwrite: bool = False,
     base_dir: Path | None = None,
     processes: bool = True,
 ) -> dict:
-    """Run every variant through Dask and write ``out/envelope``. Returns its summary."""
-    from dask.distributed import Client, LocalCluster, as_completed
+    """Run (or continue, see :func:`continue_run`) every variant through Dask and write
+    ``out/envelope``. Returns its summary."""
+    from dask.distributed import as_completed
 
     runs = variants(cfg, stresses, k_cns)
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
-    if scheduler:
-        client = Client(scheduler)
-        cluster = None
-    else:
-        n = workers or max(1, min(len(runs), _cores() // max(cfg.threads, 1)))
-        cluster = LocalCluster(
-            n_workers=n, threads_per_worker=1, processes=processes, dashboard_address=None
-        )
-        client = Client(cluster)
+    # The scheduler first: a wrong address is refused before anything is written.
+    n = workers or max(1, min(len(runs), cores() // max(cfg.threads, 1)))
+    client, cluster = open_client(scheduler, scheduler_timeout, n, processes)
     results: dict[str, dict] = {}
     try:
+        root.mkdir(parents=True, exist_ok=True)
+        if overwrite:
+            for name in runs:  # cleared here, not in the task: a retried task must resume
+                if (root / name).exists():
+                    RunFolder(root / name, overwrite=True)
         futures = {
-            client.submit(_one, c, str(root / name), overwrite, base_dir, pure=False): name
+            client.submit(_one, c, str(root / name), base_dir, pure=False): name
             for name, c in runs.items()
         }
         for fut in as_completed(futures):
             name = futures[fut]
             try:
                 results[name] = fut.result()
-            except Exception as e:  # noqa: BLE001 - a worker that died
-                results[name] = {"ok": False, "error": f"{type(e).__name__}: {e}"}
+            except Exception as e:  # noqa: BLE001 - a task whose workers all died
+                results[name] = {"ok": False, "error": first_line(e)}
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
-    return write_envelope(root / "envelope", cfg, runs, results, overwrite=overwrite)
+    return write_envelope(root / "envelope", cfg, runs, results)
 
 
-def _cores() -> int:
-    import os
-
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-
-
-def write_envelope(folder: Path, cfg, runs: dict, results: dict, *, overwrite: bool) -> dict:
-    run = RunFolder(folder, overwrite=overwrite)
+def write_envelope(folder: Path, cfg, runs: dict, results: dict) -> dict:
+    """``folder`` (rebuilt each time: it is derived from the runs) from the runs that finished;
+    its summary says which runs it holds and why the others are missing. With no run finished
+    it holds config.toml and that summary only."""
+    run = RunFolder(folder, overwrite=True)
     run.write_config(cfg)
     names = [n for n in runs if results.get(n, {}).get("ok")]
     failed = {n: results.get(n, {}).get("error", "not run") for n in runs if n not in names}
+    summary: dict = {
+        "runs": len(runs),
+        "succeeded": len(names),
+        "failed": failed,
+        # What each finished run took this time: "ran", "resumed" (from its checkpoint) or
+        # "kept" (finished before).
+        "done": {n: results[n].get("done", "ran") for n in names},
+    }
     if not names:
-        raise JointlabError(f"every shear run failed: {failed}")
+        summary |= {"envelope_runs": [], "envelope_normal_stresses_pa": []}
+        run.write_summary(summary)
+        return summary
     rows = sorted(
         (
             (
@@ -138,7 +171,8 @@ def write_envelope(folder: Path, cfg, runs: dict, results: dict, *, overwrite: b
             "run": np.array([r[4] for r in rows]),
         },
     )
-    summary: dict = {"runs": len(runs), "succeeded": len(names), "failed": failed}
+    # The envelope's own rows, in its order: how many runs it holds and at which stresses.
+    summary |= {"envelope_runs": [r[4] for r in rows], "envelope_normal_stresses_pa": sn.tolist()}
     series = {"peak (DEM)": (sn, peak), "residual (DEM)": (sn, res)}
     if np.ptp(sn) > 0:
         fit = fit_mohr_coulomb(sn, peak)
