@@ -404,8 +404,7 @@ def run_closure(
     summary. `base_dir`: where a relative joint profile path is looked up (the config's
     folder)."""
     run = RunFolder(out, overwrite=overwrite)
-    run.write_config(cfg)
-    run.write_provenance(seed=cfg.specimen.seed, threads=cfg.threads, test="closure")
+    run.begin(cfg, seed=cfg.specimen.seed, threads=cfg.threads, test="closure")
     js = build_jointed_specimen(
         cfg.specimen, cfg.material, cfg.joint, threads=cfg.threads, base_dir=base_dir
     )

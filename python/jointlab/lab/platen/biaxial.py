@@ -158,8 +158,7 @@ def run_biaxial(
 ) -> dict:
     """One specimen, tested at each confining stress from the same generated state."""
     run = RunFolder(out, overwrite=overwrite)
-    run.write_config(cfg)
-    run.write_provenance(seed=cfg.specimen.seed, threads=cfg.threads, test="biaxial")
+    run.begin(cfg, seed=cfg.specimen.seed, threads=cfg.threads, test="biaxial")
     base = build_specimen(cfg.specimen, cfg.material, threads=cfg.threads)
     peaks, curves, rows = [], {}, []
     for i, s3 in enumerate(cfg.confining_stresses):

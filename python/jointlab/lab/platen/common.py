@@ -165,8 +165,7 @@ def run_specimen_test(
     `summarize(cfg, specimen, result) -> dict`, then write the history, cracks, summary, a final
     VTK snapshot, the figures and the report. Returns the summary."""
     run = RunFolder(out, overwrite=overwrite)
-    run.write_config(cfg)
-    run.write_provenance(seed=cfg.specimen.seed, threads=cfg.threads, test=test)
+    run.begin(cfg, seed=cfg.specimen.seed, threads=cfg.threads, test=test)
     specimen = build_specimen(
         cfg.specimen,
         cfg.material,
