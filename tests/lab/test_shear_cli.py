@@ -3,6 +3,7 @@ resumes to the history of an uninterrupted one."""
 
 import copy
 import json
+import shutil
 
 import pandas as pd
 import pytest
@@ -12,7 +13,7 @@ from shear_configs import BASE, BOXES, boxes
 from jointlab.cli import main
 from jointlab.lab.shear import run as shear_mod
 from jointlab.lab.shear.config import ShearConfig
-from jointlab.lab.shear.run import run_shear
+from jointlab.lab.shear.run import resume_shear, run_shear
 
 
 def write(tmp_path, name="shear.toml", **sections):
@@ -104,7 +105,20 @@ def test_resume_after_a_kill_gives_the_uninterrupted_history(box, tmp_path, monk
     with pytest.raises(Killed):
         run_shear(cfg, killed, progress=False)
     monkeypatch.setattr(shear_mod.ShearLoop, "row", real_row)
-    assert (killed / "checkpoint" / "state.json").exists()
+    assert (killed / "checkpoint" / "state.previous.json").exists()  # two checkpoints kept
+    # Copies: one with a flipped byte in its newest world, one with both states deleted.
+    damaged, stateless = tmp_path / "damaged", tmp_path / "stateless"
+    shutil.copytree(killed, damaged)
+    shutil.copytree(killed, stateless)
+    newest = json.loads((damaged / "checkpoint" / "state.json").read_text())
+    world = damaged / "checkpoint" / newest["world_file"]
+    data = bytearray(world.read_bytes())
+    data[len(data) // 2] ^= 0x01
+    world.write_bytes(bytes(data))
+    for name in ("state.json", "state.previous.json"):
+        (stateless / "checkpoint" / name).unlink()
+    err = fails(capsys, ["resume", str(stateless)])
+    assert "state.json is missing" in err and "consolidated" not in err, err
     # config.toml edited after the start (1 -> 2 MPa): refused, naming the field, nothing touched.
     toml = killed / "config.toml"
     started = toml.read_text()
@@ -123,6 +137,10 @@ def test_resume_after_a_kill_gives_the_uninterrupted_history(box, tmp_path, monk
     a = pd.read_csv(tmp_path / "straight" / "history.csv")
     b = pd.read_csv(killed / "history.csv")
     pd.testing.assert_frame_equal(a, b, check_exact=True)
+    # The damaged copy: refused by its checksum, resumed from the previous checkpoint, the same.
+    with pytest.warns(UserWarning, match="is damaged.*resuming from the previous checkpoint"):
+        resume_shear(damaged, progress=False)
+    assert (damaged / "history.csv").read_bytes() == (killed / "history.csv").read_bytes()
     # Once finished there is nothing left to resume: one line, exit 2.
     err = fails(capsys, ["resume", str(killed)])
     assert "finished run" in err

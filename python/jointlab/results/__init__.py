@@ -8,7 +8,9 @@
 - :mod:`~jointlab.results.plots`: PNG plots (curves, force chains, crack maps, profiles)
 - :mod:`~jointlab.results.report`: report.html showing all of it
 - :mod:`~jointlab.results.progress`: a progress line for long loops
-- :mod:`~jointlab.results.checkpoint`: atomic checkpoints and resume
+- :mod:`~jointlab.results.checkpoint`: atomic checkpoints (checksummed, the last two kept) and
+  resume
+- :mod:`~jointlab.results.fingerprint`: what a resume checks is still the run that started
 
 The layout of a run folder is described in docs/results.md. Plots (matplotlib) and the engine
 are imported only by the modules that need them.
