@@ -36,6 +36,7 @@ from __future__ import annotations
 import hashlib
 import json
 import re
+import shutil
 import time
 import warnings
 from datetime import UTC, datetime
@@ -229,9 +230,13 @@ class Checkpointer:
         return world
 
     def clear(self) -> None:
-        """Delete the checkpoint (call it when the run has finished: worlds can be large)."""
+        """Delete the checkpoint (call it when the run has finished: worlds can be large). The
+        folder is renamed away first, so a kill halfway leaves either the whole checkpoint (and
+        the run resumes to its end again) or none, never a part that refuses to load."""
+        gone = self.folder.with_name(f".{CHECKPOINT_DIR}.deleted")
+        if gone.exists():
+            shutil.rmtree(gone)
         if not self.folder.exists():
             return
-        for p in self.folder.iterdir():
-            p.unlink()
-        self.folder.rmdir()
+        self.folder.rename(gone)
+        shutil.rmtree(gone)
