@@ -3,8 +3,8 @@ equilibrium_ratio and the local damping / density scaling setters, seen from Pyt
 
 import numpy as np
 import pytest
-from conftest import lattice_world
 
+from conftest import lattice_world
 from jointlab.engine import EngineError
 from jointlab.specimen import stress as st
 

@@ -6,8 +6,8 @@ import threading
 
 import numpy as np
 import pytest
-from conftest import lattice_world
 
+from conftest import lattice_world
 from jointlab.engine import LAW_KINDS, CheckpointError, EngineError, UnstableError, World
 
 
