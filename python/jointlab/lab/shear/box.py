@@ -11,6 +11,12 @@ Layout (the specimen spans [0, W] x [0, H], the joint crosses it from x = 0 to x
   keeps the walls of one half off the particles of the other: discs that reach across the
   joint line (a cut specimen has them all along it) would otherwise catch on the end of the
   other half's lateral wall and add a wall force to the shear reaction;
+- each gap is closed by a cover, a wall segment across it on the box's side: on the left (the
+  trailing side, which the moving half leaves) the cover belongs to the fixed half, on the right
+  (the leading side) to the moving half, so each cover moves away from the discs of the other
+  half rather than into them and adds nothing to the reaction while it does. Without them a
+  disc whose bonds break at the gap leaves the box through it (a gap of one largest diameter
+  passes every disc);
 - the moving half gets the shear velocity along +x on every wall; the other half is fixed. On
   the moving upper half the top wall's servo keeps the horizontal velocity (the servo only sets
   the component along its own direction).
@@ -55,6 +61,9 @@ class ShearBox:
     area: float
     # x displacement of the moving half's first wall when shearing started.
     x0: float = 0.0
+    # Height of the box's lateral walls (m): with x in [0, width + shear displacement], the
+    # region a disc in the box stays in.
+    top_y: float = float("inf")
 
     @property
     def moving_walls(self) -> list[int]:
@@ -105,6 +114,14 @@ class ShearBox:
             "normal_displacement_m": sum(s["delta_n"] for s in ss) / k,
         }
 
+    def lost_particles(self, world) -> int:
+        """How many disc centres are outside the box: left of x = 0, right of the leading side
+        (x = width plus the shear displacement), below the bottom or above the lateral walls."""
+        p = world.positions
+        right = self.width + max(self.shear_displacement(world), 0.0)
+        x, y = p[:, 0], p[:, 1]
+        return int(np.count_nonzero((x < 0) | (x > right) | (y < 0) | (y > self.top_y)))
+
     def tilt(self, world) -> float:
         """Rotation of the top (rad, counter-clockwise) from the two halves' heights; 0 when
         the top is one wall."""
@@ -144,6 +161,12 @@ def build_shear_box(
     lower_right = w.add_wall((width, 0.0), (width, y_right - g), law)
     upper_left = w.add_wall((0.0, top_y), (0.0, y_left + g), law)
     upper_right = w.add_wall((width, y_right + g), (width, top_y), law)
+    covers = {"fixed": [], "moving": []}
+    if g > 0:
+        covers["fixed"].append(w.add_wall((0.0, y_left + g), (0.0, y_left - g), law))
+        covers["moving"].append(w.add_wall((width, y_right - g), (width, y_right + g), law))
+    upper_covers = covers["moving" if moving == "upper" else "fixed"]
+    lower_covers = covers["fixed" if moving == "upper" else "moving"]
     if upper_rotation:
         half = width / 2
         tops = [
@@ -155,8 +178,8 @@ def build_shear_box(
         tops = [w.add_wall((width, height), (0.0, height), law)]
         area = width
     box = ShearBox(
-        upper=[*tops, upper_left, upper_right],
-        lower=[bottom, lower_left, lower_right],
+        upper=[*tops, upper_left, upper_right, *upper_covers],
+        lower=[bottom, lower_left, lower_right, *lower_covers],
         tops=tops,
         servos=[],
         moving=moving,
@@ -166,6 +189,7 @@ def build_shear_box(
         gain=servo_gain,
         vmax=servo_vmax,
         area=area,
+        top_y=top_y,
     )
     box.servos = [box._servo(w, t, None) for t in tops]
     return box

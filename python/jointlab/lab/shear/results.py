@@ -112,6 +112,8 @@ def summarize(cfg, h: pd.DataFrame, state: dict) -> dict:
         "shear_displacement_m": float(u[-1]),
         "stop_reason": state["stop_reason"],
         "particles": spec["particles"],
+        # Disc centres outside the box at the end (history.csv has it at every sample).
+        "particles_lost": int(last["particles_lost"]),
         "porosity": spec["porosity"],
         "bonds": spec["bonds"],
         "joint_length_m": state["joint_length_m"],

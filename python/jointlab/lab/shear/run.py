@@ -95,6 +95,7 @@ class ShearLoop:
             row["tilt_rad"] = box.tilt(w)
         row |= self.gauge.sample(w)
         row |= {
+            "particles_lost": box.lost_particles(w),
             "cracks_tension": tension,
             "cracks_shear": shear,
             "broken_bond_fraction": (intact0 - intact) / intact0 if intact0 else 0.0,
@@ -128,6 +129,13 @@ class ShearLoop:
             hist.append(row)
             u, tau = row["shear_displacement_m"], row["shear_stress_pa"]
             st["last_displacement_m"] = u
+            if row["particles_lost"] > st.get("particles_lost", 0):
+                st["particles_lost"] = row["particles_lost"]
+                warnings.warn(
+                    f"{row['particles_lost']} disc(s) outside the shear box at "
+                    f"{u * 1e3:.3g} mm of shear (summary.json: particles_lost)",
+                    stacklevel=2,
+                )
             if math.isnan(st["peak_pa"]) or tau > st["peak_pa"]:  # NaN: no peak yet
                 st["peak_pa"], st["peak_displacement_m"] = tau, u
                 # Keep the world at the peak (a few ms to serialise); its snapshot and force
