@@ -18,15 +18,18 @@ DEMO_CONFIG = Path(__file__).resolve().parent.parent / "data" / "demo_shear.toml
 
 
 def _print(summary: dict, out: Path) -> None:
+    bound = " (the last sample: a lower bound)" if summary.get("peak_at_end") else ""
     typer.echo(
         f"peak shear stress: {summary['peak_shear_stress_pa'] / 1e6:.4g} MPa at "
-        f"{summary['shear_displacement_at_peak_m'] * 1e3:.3g} mm "
-        f"(sigma_n {summary['normal_stress_pa'] / 1e6:g} MPa, {summary['boundary_condition']})"
+        f"{summary['shear_displacement_at_peak_m'] * 1e3:.3g} mm{bound} "
+        f"(sigma_n {summary['normal_stress_at_peak_pa'] / 1e6:.4g} MPa at the peak, "
+        f"sigma_n0 {summary['normal_stress_set_pa'] / 1e6:g} MPa, {summary['boundary_condition']})"
     )
     if summary.get("barton_peak_shear_stress_pa") is not None:
         typer.echo(
-            f"Barton JRC-JCS peak: {summary['barton_peak_shear_stress_pa'] / 1e6:.4g} MPa "
-            f"({summary['barton_difference_percent']:+.1f}%)"
+            f"Barton JRC-JCS peak at that sigma_n: "
+            f"{summary['barton_peak_shear_stress_pa'] / 1e6:.4g} MPa "
+            f"(measured {summary['barton_difference_percent']:+.1f}%)"
         )
     typer.echo(f"report: {out / 'report.html'}")
 

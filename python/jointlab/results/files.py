@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
+import secrets
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -30,7 +30,7 @@ def atomic_write(path: str | os.PathLike, data: str | bytes) -> Path:
     fsync the folder so the rename itself survives a power cut."""
     path = Path(path)
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    fd, tmp = _create_temp(path)
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(raw)
@@ -42,6 +42,20 @@ def atomic_write(path: str | os.PathLike, data: str | bytes) -> Path:
         raise
     _fsync_dir(path.parent)
     return path
+
+
+def _create_temp(path: Path) -> tuple[int, str]:
+    """A new, empty temp file beside ``path``, opened for writing, with the permissions of any
+    file the process creates (0666 less the umask): tempfile.mkstemp would make it 0600, and the
+    rename would pass that on, hiding the run's results from colleagues on a shared server."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
+    for _ in range(100):
+        tmp = str(path.parent / f".{path.name}.{secrets.token_hex(6)}.tmp")
+        try:
+            return os.open(tmp, flags, 0o666), tmp
+        except FileExistsError:  # another writer's temp file of the same name: draw again
+            continue
+    raise FileExistsError(f"no free temp file name beside {path}")
 
 
 def _fsync_dir(folder: Path) -> None:
@@ -97,27 +111,6 @@ def display_factor(unit: str) -> float:
         if unit in table:
             return table[unit]
     raise ResultsError(f"unknown display unit {unit!r}; use one of Pa, kPa, MPa, GPa, m, mm, %")
-
-
-# Key suffix -> (display unit, factor): how summary values are shown in the report.
-_SUFFIX_UNITS = (
-    ("_pa_per_m", "GPa/m", 1e9),
-    ("_pa", "MPa", 1e6),
-    ("_m", "mm", 1e-3),
-    ("_deg", "deg", 1.0),
-    ("_s", "s", 1.0),
-    ("_n_per_m", "kN/m", 1e3),
-    ("_fraction", "%", 0.01),
-)
-
-
-def summary_unit(key: str) -> tuple[str, float]:
-    """Display unit and factor for a summary key, from its SI suffix; ("", 1) when it has
-    none (counts, ratios)."""
-    for suffix, unit, factor in _SUFFIX_UNITS:
-        if key.endswith(suffix):
-            return unit, factor
-    return "", 1.0
 
 
 def check_lengths(what: str, arrays: Mapping[str, Any]) -> int:

@@ -32,9 +32,9 @@ from pydantic import Field, model_validator
 
 from jointlab.lab.closure.joint_gauge import JointGauge, joint_contact_closures, joint_normal_force
 from jointlab.lab.closure.theory import RigidBlockClosure, calibrate_micro_law, law_closure
+from jointlab.lab.cracks import crack_summary
 from jointlab.lab.platen.common import (
     LoadingConfig,
-    crack_summary,
     quasi_static_check,
     specimen_summary,
     write_history,
@@ -337,9 +337,7 @@ def summarize(cfg: ClosureConfig, js: JointedSpecimen, run: ClosureRun) -> dict:
     out |= {
         "platen_velocity_m_per_s": run.velocity,
         "inertial_number": quasi_static_check(rate, js.specimen, peak),
-        **crack_summary(js.specimen),
-        # Of the bonds intact when loading began: the cut's own removals are not breaks.
-        "broken_bond_fraction": 1.0 - js.world.bond_counts()[0] / max(run.start_bonds, 1),
+        **crack_summary(js.world),
         **specimen_summary(js.specimen),
         "stop_reason": h.stop_reason,
         "steps": h.steps,
@@ -417,7 +415,7 @@ def run_closure(
     run.snapshots().write(js.world, js.world.time, "end")
     figs = figures(run, cfg, js, res)
     tables = [("History", "history.csv")]
-    write_report(run, "Joint closure test", summary, figures=figs, tables=tables)
+    write_report(run, "Joint closure test", summary, cfg, figures=figs, tables=tables)
     return summary
 
 

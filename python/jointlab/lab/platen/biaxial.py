@@ -19,11 +19,11 @@ from pydantic import Field, field_validator
 
 from jointlab.engine import World
 from jointlab.errors import JointlabError
+from jointlab.lab.cracks import crack_summary
 from jointlab.lab.platen.analysis import peak
 from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
-    crack_summary,
     progress_callback,
     quasi_static_check,
     specimen_summary,
@@ -143,7 +143,7 @@ def _test_at(
         "confining_stress_pa": s3,
         "peak_axial_stress_pa": s1,
         "axial_strain_at_peak": eps_peak,
-        **crack_summary(spec),
+        **crack_summary(spec.world),
         "stop_reason": result.stop_reason,
     }
     return result, row
@@ -215,5 +215,5 @@ def run_biaxial(
             ("Peak axial stress against confinement, with the Mohr-Coulomb fit", "envelope.png")
         )
     run.write_summary(summary)
-    write_report(run, "Biaxial tests", summary, figures=figs, tables=[("Peaks", "peaks.csv")])
+    write_report(run, "Biaxial tests", summary, cfg, figures=figs, tables=[("Peaks", "peaks.csv")])
     return summary

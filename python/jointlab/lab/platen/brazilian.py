@@ -11,11 +11,11 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from jointlab.engine import World
+from jointlab.lab.cracks import crack_summary
 from jointlab.lab.platen.analysis import PostPeakStop, peak
 from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
-    crack_summary,
     make_runner,
     progress_callback,
     quasi_static_check,
@@ -120,7 +120,7 @@ def summarize(cfg: BrazilianConfig, specimen: Specimen, run: PlatenRun) -> dict:
         "peak_force_n_per_m": force,
         "closure_over_diameter_at_peak": closure_at_peak,
         "diameter_m": specimen.diameter,
-        **crack_summary(specimen),
+        **crack_summary(specimen.world),
         **specimen_summary(specimen),
         "inertial_number": quasi_static_check(cfg.loading.strain_rate, specimen, sigma_t),
         **run_stats(run),

@@ -126,21 +126,10 @@ def standard_figures(
     return figs
 
 
-def crack_summary(specimen: Specimen) -> dict[str, float]:
-    tension, shear = specimen.world.crack_counts()
-    intact, installed = specimen.world.bond_counts()
-    return {
-        "cracks_tension": tension,
-        "cracks_shear": shear,
-        "broken_bond_fraction": (installed - intact) / installed if installed else 0.0,
-    }
-
-
 def specimen_summary(specimen: Specimen) -> dict[str, float]:
     return {
         "particles": specimen.particles,
         "porosity": specimen.porosity,
-        "bonds": specimen.bonds,
         "specimen_width_m": specimen.width,
         "specimen_height_m": specimen.height,
         "generation_seconds": specimen.seconds,
@@ -180,7 +169,7 @@ def run_specimen_test(
     run.write_summary(summary)
     run.snapshots().write(specimen.world, specimen.world.time, "end")
     figs = standard_figures(run, specimen, result, stress_label, strain_label)
-    write_report(run, title, summary, figures=figs, tables=[("History", "history.csv")])
+    write_report(run, title, summary, cfg, figures=figs, tables=[("History", "history.csv")])
     return summary
 
 

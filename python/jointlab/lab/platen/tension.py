@@ -11,10 +11,10 @@ from pydantic import Field
 
 from jointlab.config import StrictModel
 from jointlab.engine import World
+from jointlab.lab.cracks import crack_summary
 from jointlab.lab.platen.analysis import PostPeakStop, peak
 from jointlab.lab.platen.common import (
     LoadingConfig,
-    crack_summary,
     make_runner,
     progress_callback,
     quasi_static_check,
@@ -115,7 +115,7 @@ def summarize(cfg: TensionConfig, specimen: Specimen, run: PlatenRun) -> dict:
     return {
         "tensile_strength_pa": sigma_t,
         "strain_at_peak": strain_at_peak,
-        **crack_summary(specimen),
+        **crack_summary(specimen.world),
         **specimen_summary(specimen),
         "inertial_number": quasi_static_check(cfg.loading.strain_rate, specimen, max(sigma_t, 1.0)),
         **run_stats(run),

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 from pydantic import Field
 
+from jointlab.lab.cracks import crack_summary
 from jointlab.lab.platen.analysis import peak, poisson_at_strain, secant_at_fraction
 from jointlab.lab.platen.common import (
     LoadingConfig,
     StopConfig,
-    crack_summary,
     make_runner,
     progress_callback,
     quasi_static_check,
@@ -81,7 +81,7 @@ def summarize(cfg: UCSConfig, specimen: Specimen, run: PlatenRun) -> dict:
         "axial_strain_at_peak": eps_peak,
         "young_modulus_pa": e50,
         "poisson_ratio": nu,
-        **crack_summary(specimen),
+        **crack_summary(specimen.world),
         **specimen_summary(specimen),
         "strain_rate_per_s": cfg.loading.strain_rate,
         "inertial_number": quasi_static_check(cfg.loading.strain_rate, specimen, ucs),

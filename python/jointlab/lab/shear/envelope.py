@@ -171,6 +171,11 @@ def write_envelope(folder: Path, cfg, runs: dict, results: dict, *, overwrite: b
     )
     figs = [("Peak and residual shear strength against normal stress", "envelope.png")]
     write_report(
-        run, "Shear strength envelope", summary, figures=figs, tables=[("Envelope", "envelope.csv")]
+        run,
+        "Shear strength envelope",
+        summary,
+        cfg,
+        figures=figs,
+        tables=[("Envelope", "envelope.csv")],
     )
     return summary

@@ -7,6 +7,8 @@ import math
 import numpy as np
 import pandas as pd
 
+from jointlab.lab.cracks import crack_summary
+from jointlab.lab.shear.config import SHEAR_BAND_DIAMETERS
 from jointlab.results import plots
 from jointlab.results.report import write_report
 from jointlab.theory.barton import barton_peak_shear_strength
@@ -14,22 +16,46 @@ from jointlab.theory.patton import patton_peak_shear_strength
 
 # The residual strength is the mean shear stress over the last tenth of the displacement.
 RESIDUAL_FRACTION = 0.1
-# The peak dilation angle is the slope of normal against shear displacement fitted over this
-# fraction of the total displacement centred on the peak (at least 5 samples): one sample's
-# slope is noise, a window of a few percent follows the curve.
+# The peak dilation angle is the least-squares slope of normal against shear displacement over
+# the samples before the peak (the peak's included) within this fraction of the run's shear
+# displacement, and at most the second half of the pre-peak branch (so a peak reached early
+# is not read off the elastic closure); at least DILATION_MIN_SAMPLES samples. A two-point
+# difference is noise, and a window past the peak reads the post-peak drop of a saw-tooth
+# climbing off its asperity (a -16.6 deg "dilation" where the joint climbed at +4 deg).
 DILATION_WINDOW = 0.05
+DILATION_MIN_SAMPLES = 5
+
+
+def peak_dilation_window(u: np.ndarray, k: int) -> np.ndarray:
+    """Indices of the samples the peak dilation angle is fitted over (see DILATION_WINDOW)."""
+    length = min(DILATION_WINDOW * float(u[-1]), 0.5 * float(u[k]))
+    sel = np.flatnonzero((u >= u[k] - length) & (np.arange(len(u)) <= k))
+    if sel.size < DILATION_MIN_SAMPLES:
+        sel = np.arange(max(0, k + 1 - DILATION_MIN_SAMPLES), k + 1)
+    return sel
 
 
 def peak_dilation_angle_deg(u: np.ndarray, dn: np.ndarray, k: int) -> float:
-    half = 0.5 * DILATION_WINDOW * float(u[-1])
-    sel = np.flatnonzero(np.abs(u - u[k]) <= half)
-    if sel.size < 5:
-        lo = max(0, k - 2)
-        sel = np.arange(lo, min(len(u), lo + 5))
+    """atan of d(delta_n)/d(u) before the peak at sample ``k``, degrees (dilation positive);
+    NaN when fewer than two distinct displacements precede it."""
+    sel = peak_dilation_window(u, k)
     if sel.size < 2 or np.ptp(u[sel]) == 0:
         return math.nan
     slope = np.polyfit(u[sel], dn[sel], 1)[0]
     return math.degrees(math.atan(slope))
+
+
+def measured_inertial_number(cfg, h: pd.DataFrame) -> float:
+    """I = v sqrt(rho / sigma_n) / SHEAR_BAND_DIAMETERS (as ShearConfig.inertial_number) with
+    the measured shear velocity (least-squares slope of displacement against time) and the mean
+    applied normal stress over the shearing, instead of the set velocity and sigma_n0."""
+    t = h["time_s"].to_numpy()
+    u = h["shear_displacement_m"].to_numpy()
+    sn = float(h["normal_stress_pa"].mean())
+    if len(t) < 2 or np.ptp(t) == 0 or not sn > 0:
+        return math.nan
+    v = float(np.polyfit(t, u, 1)[0])
+    return v * math.sqrt(cfg.specimen.density / sn) / SHEAR_BAND_DIAMETERS
 
 
 def theory_inputs(cfg) -> dict[str, float | None]:
@@ -49,11 +75,29 @@ def theory_inputs(cfg) -> dict[str, float | None]:
     return {"jrc": jrc, "jcs": t.jcs, "phi_b_deg": phi_b, "i_deg": i}
 
 
+def criteria(th: dict, normal_stress: float) -> dict[str, float | None]:
+    """Barton's (JRC-JCS) and Patton's peak shear strengths at ``normal_stress`` (Pa); None
+    where the joint does not give what the criterion needs."""
+    barton = patton = None
+    if th["jrc"] is not None and th["jcs"] is not None:
+        barton = float(
+            barton_peak_shear_strength(
+                normal_stress, jrc=th["jrc"], jcs=th["jcs"], phi_b_deg=th["phi_b_deg"]
+            )
+        )
+    if th["i_deg"] is not None:
+        patton = float(
+            patton_peak_shear_strength(normal_stress, phi_b_deg=th["phi_b_deg"], i_deg=th["i_deg"])
+        )
+    return {"barton": barton, "patton": patton}
+
+
 def _percent(measured: float, theory: float | None) -> float | None:
+    """(measured - theory) / theory in percent: positive when the model is stronger."""
     return None if theory is None or theory == 0 else 100.0 * (measured - theory) / theory
 
 
-def summarize(cfg, h: pd.DataFrame, state: dict) -> dict:
+def summarize(cfg, h: pd.DataFrame, state: dict, world) -> dict:
     u = h["shear_displacement_m"].to_numpy()
     tau = h["shear_stress_pa"].to_numpy()
     sn = h["normal_stress_pa"].to_numpy()
@@ -65,16 +109,17 @@ def summarize(cfg, h: pd.DataFrame, state: dict) -> dict:
     swept = float(np.ptp(target))
     span = swept if cfg.normal.k_cns and swept > 0 else s0
     th = theory_inputs(cfg)
-    barton = patton = None
-    if th["jrc"] is not None and th["jcs"] is not None:
-        barton = float(
-            barton_peak_shear_strength(s0, jrc=th["jrc"], jcs=th["jcs"], phi_b_deg=th["phi_b_deg"])
-        )
-    if th["i_deg"] is not None:
-        patton = float(patton_peak_shear_strength(s0, phi_b_deg=th["phi_b_deg"], i_deg=th["i_deg"]))
-    last = h.iloc[-1]
+    # The criteria at the normal stress the joint carried at its peak (under CNS it is not
+    # sigma_n0), with their values at sigma_n0 beside.
+    at_peak, at_s0 = criteria(th, float(sn[k])), criteria(th, s0)
+    residual, residual_sn = float(tau[tail].mean()), float(sn[tail].mean())
+    # Worn smooth, both criteria come down to the basic friction: JRC log10(JCS / sigma_n) and
+    # Patton's i go to 0, leaving sigma_n tan(phi_b) (phi_r = phi_b, as the Barton curve here).
+    basic = residual_sn * math.tan(math.radians(th["phi_b_deg"]))
     spec = state["specimen"]
     wall = state["wall_seconds"]
+    cracks = crack_summary(world)
+    dilation = peak_dilation_window(u, k)
     return {
         "test": "direct shear",
         "boundary_condition": "CNS" if cfg.normal.k_cns is not None else "CNL",
@@ -84,36 +129,45 @@ def summarize(cfg, h: pd.DataFrame, state: dict) -> dict:
         "joint_shear_start": cfg.joint.law.sj_shear_start,
         # The joint's section factor (1 with PFC's sections, sj_sections = "disc").
         "joint_section_scale": state["joint_section_scale"],
-        "normal_stress_pa": s0,
+        "normal_stress_set_pa": s0,
         "k_cns_pa_per_m": cfg.normal.k_cns,
         "peak_shear_stress_pa": float(tau[k]),
         "shear_displacement_at_peak_m": float(u[k]),
         "normal_stress_at_peak_pa": float(sn[k]),
-        "residual_shear_stress_pa": float(tau[tail].mean()),
+        # The largest shear stress was the last sample: the run stopped before the peak, and
+        # the "peak" is only a lower bound of the joint's strength.
+        "peak_at_end": k == len(u) - 1,
+        "residual_shear_stress_pa": residual,
+        "residual_normal_stress_pa": residual_sn,
         "peak_dilation_angle_deg": peak_dilation_angle_deg(u, dn, k),
+        "peak_dilation_window_start_m": float(u[dilation[0]]),
         "max_normal_displacement_m": float(dn.max()),
         "final_normal_displacement_m": float(dn[-1]),
         # How well the servo held: the largest |applied - target| over the shearing, as a
         # fraction of sigma_n0 (CNL) or of the range the target swept (CNS).
-        "normal_stress_max_error": float(np.max(np.abs(sn - target)) / span),
-        "barton_peak_shear_stress_pa": barton,
-        "barton_difference_percent": _percent(float(tau[k]), barton),
-        "patton_peak_shear_stress_pa": patton,
-        "patton_difference_percent": _percent(float(tau[k]), patton),
+        "normal_stress_max_error_fraction": float(np.max(np.abs(sn - target)) / span),
+        "barton_peak_shear_stress_pa": at_peak["barton"],
+        "barton_difference_percent": _percent(float(tau[k]), at_peak["barton"]),
+        "barton_peak_shear_stress_at_sigma_n0_pa": at_s0["barton"],
+        "patton_peak_shear_stress_pa": at_peak["patton"],
+        "patton_difference_percent": _percent(float(tau[k]), at_peak["patton"]),
+        "patton_peak_shear_stress_at_sigma_n0_pa": at_s0["patton"],
+        "basic_friction_shear_stress_pa": basic,
+        "residual_difference_percent": _percent(residual, basic),
         "jrc": th["jrc"],
         "jcs_pa": th["jcs"],
         "phi_b_deg": th["phi_b_deg"],
         "asperity_angle_deg": th["i_deg"],
-        "cracks_tension": int(last["cracks_tension"]),
-        "cracks_shear": int(last["cracks_shear"]),
-        "broken_bond_fraction": float(last["broken_bond_fraction"]),
-        "inertial_number": cfg.inertial_number(),
+        **cracks,
+        # The bonds the joint cut when the specimen was made: neither bonds nor cracks.
+        "bonds_cut_by_joint": world.bond_counts()[1] - cracks["bonds"],
+        "inertial_number": measured_inertial_number(cfg, h),
+        "inertial_number_set": cfg.inertial_number(),
         "shear_velocity_m_per_s": cfg.velocity(),
         "shear_displacement_m": float(u[-1]),
         "stop_reason": state["stop_reason"],
         "particles": spec["particles"],
         "porosity": spec["porosity"],
-        "bonds": spec["bonds"],
         "joint_length_m": state["joint_length_m"],
         "consolidation_steps": state["consolidation_steps"],
         "steps": int(state["steps"]),
@@ -125,6 +179,77 @@ def summarize(cfg, h: pd.DataFrame, state: dict) -> dict:
             state["engine_seconds"] / state["shear_seconds"] if state["shear_seconds"] else 1.0
         ),
     }
+
+
+def _mpa(value: float | None) -> str:
+    return "n/a" if value is None else f"{value / 1e6:.4g} MPa"
+
+
+def _against(criterion: float | None, difference: float | None, missing: str) -> str:
+    if criterion is None:
+        return f"n/a ({missing})"
+    return f"{_mpa(criterion)}; measured {difference:+.1f}%"
+
+
+def headline(summary: dict) -> list[dict[str, str]]:
+    """The report's first lines: peak and residual against Barton and Patton, at the normal
+    stress the joint carried, with the sign convention."""
+    s = summary
+    return [
+        {
+            "label": "Peak shear stress",
+            "text": f"{_mpa(s['peak_shear_stress_pa'])} at "
+            f"{s['shear_displacement_at_peak_m'] * 1e3:.4g} mm, under sigma_n = "
+            f"{_mpa(s['normal_stress_at_peak_pa'])} (sigma_n0 = {_mpa(s['normal_stress_set_pa'])},"
+            f" {s['boundary_condition']})",
+        },
+        {
+            "label": "Barton (JRC-JCS) at that sigma_n",
+            "text": _against(
+                s["barton_peak_shear_stress_pa"],
+                s["barton_difference_percent"],
+                "needs theory.jrc and theory.jcs",
+            ),
+        },
+        {
+            "label": "Patton at that sigma_n",
+            "text": _against(
+                s["patton_peak_shear_stress_pa"],
+                s["patton_difference_percent"],
+                "needs a saw-tooth, a level planar joint or theory.asperity_angle",
+            ),
+        },
+        {
+            "label": "Residual shear stress",
+            "text": f"{_mpa(s['residual_shear_stress_pa'])} under sigma_n = "
+            f"{_mpa(s['residual_normal_stress_pa'])} (mean over the last "
+            f"{RESIDUAL_FRACTION:.0%} of the shear displacement)",
+        },
+        {
+            "label": "Residual against sigma_n tan(phi_b)",
+            "text": _against(
+                s["basic_friction_shear_stress_pa"], s["residual_difference_percent"], ""
+            )
+            + f" (Barton and Patton worn smooth, phi_b = {s['phi_b_deg']:.3g} deg)",
+        },
+        {
+            "label": "Sign convention",
+            "text": "measured % = (measured - criterion) / criterion: positive when the model is "
+            "stronger than the criterion; stresses compression positive, normal displacement "
+            "dilation positive",
+        },
+    ]
+
+
+def cautions(summary: dict) -> list[str]:
+    """What the headline's numbers must be read with."""
+    out = []
+    if summary["peak_at_end"]:
+        out.append(
+            "The largest shear stress is the last sample: the run stopped before the joint "
+            "reached its peak, so the peak shear stress is only a lower bound (shear further)."
+        )
+    return out
 
 
 def figures(run, cfg, h: pd.DataFrame, summary: dict, world, peak_world, polyline) -> list:
@@ -231,7 +356,7 @@ def finish(run, cfg, world, box, loop, snaps) -> dict:
     snaps.write(world, loop.state["last_displacement_m"], "end")
     loop.clock()
     h = pd.read_csv(run.path("history.csv"))
-    summary = summarize(cfg, h, loop.state)
+    summary = summarize(cfg, h, loop.state, world)
     run.write_cracks(world.cracks())
     run.write_summary(summary)
     figs = figures(run, cfg, h, summary, world, peak_world, np.asarray(loop.state["polyline"]))
@@ -239,5 +364,14 @@ def finish(run, cfg, world, box, loop, snaps) -> dict:
         f"Direct shear ({summary['boundary_condition']}), "
         f"sigma_n0 = {cfg.normal.stress / 1e6:g} MPa"
     )
-    write_report(run, title, summary, figures=figs, tables=[("History", "history.csv")])
+    write_report(
+        run,
+        title,
+        summary,
+        cfg,
+        figures=figs,
+        tables=[("History", "history.csv")],
+        headline=headline(summary),
+        cautions=cautions(summary),
+    )
     return summary

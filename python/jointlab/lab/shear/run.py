@@ -24,6 +24,7 @@ import numpy as np
 from jointlab.config import load_config
 from jointlab.engine import World
 from jointlab.errors import JointlabError
+from jointlab.lab.cracks import crack_summary
 from jointlab.lab.shear.box import ShearBox, build_shear_box
 from jointlab.lab.shear.config import ShearConfig
 from jointlab.lab.shear.measure import ShearGauge, circle_centres
@@ -81,9 +82,6 @@ class ShearLoop:
 
     def row(self) -> dict[str, float]:
         w, box = self.w, self.box
-        tension, shear = w.crack_counts()
-        intact = w.bond_counts()[0]
-        intact0 = self.state["bonds_at_start"]
         row = {
             "step": w.step,
             "time_s": w.time,
@@ -94,11 +92,12 @@ class ShearLoop:
         if len(box.tops) > 1:
             row["tilt_rad"] = box.tilt(w)
         row |= self.gauge.sample(w)
+        cracks = crack_summary(w)
         row |= {
-            "cracks_tension": tension,
-            "cracks_shear": shear,
-            "broken_bond_fraction": (intact0 - intact) / intact0 if intact0 else 0.0,
-            "kinetic_energy_j": w.energy()["kinetic"],
+            "cracks_tension": cracks["cracks_tension"],
+            "cracks_shear": cracks["cracks_shear"],
+            "broken_bond_fraction": cracks["broken_bond_fraction"],
+            "kinetic_energy_j_per_m": w.energy()["kinetic"],
         }
         return row
 
@@ -205,8 +204,6 @@ def _setup(cfg: ShearConfig, base_dir: Path | None, progress) -> tuple:
         "specimen": js.summary(),
         "consolidation_steps": steps,
         "joint_section_scale": js.section_scale,
-        # Bonds when shearing starts (those cut by the joint are not counted as broken).
-        "bonds_at_start": w.bond_counts()[0],
         "last_displacement_m": 0.0,
         "steps": 0,
         "snapshots_done": 0,
