@@ -55,9 +55,14 @@ def quantity_name(key: str) -> str:
     stress"."""
     for suffix, _, _ in SUFFIX_UNITS:
         if key.endswith(suffix):
-            key = key[: -len(suffix)]
+            if suffix not in _WORD_SUFFIXES:
+                key = key[: -len(suffix)]
             break
     return key.replace("_", " ")
+
+
+# Suffixes that are words of the name as well as units: "wall seconds", "broken bond fraction".
+_WORD_SUFFIXES = frozenset({"_seconds", "_fraction", "_percent"})
 
 
 # Summary groups in the report's order: (title, key patterns). A key goes into the first group

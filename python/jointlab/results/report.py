@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import jinja2
+from pydantic import BaseModel
 
 from jointlab.results.display import GROUPS, config_in_units, format_value, summary_groups
 from jointlab.results.files import atomic_write, drop_none, to_plain
@@ -179,7 +180,7 @@ def _config_text(root: Path, config: Any) -> tuple[str | None, str]:
     if config is None:
         path = root / "config.toml"
         return (path.read_text(encoding="utf-8") if path.exists() else None), _CONFIG_SI
-    if hasattr(config, "model_fields"):
+    if isinstance(config, BaseModel):
         return tomli_w.dumps(config_in_units(config)), _CONFIG_IN_UNITS
     if isinstance(config, Mapping):
         return tomli_w.dumps(drop_none(to_plain(dict(config)))), _CONFIG_SI
