@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from pydantic import ValidationError
+from reports import check_report
 from specimens import MATERIAL, SIZES, build, copy, material, packing, sizes
 
 from jointlab.errors import JointlabError
@@ -43,7 +44,8 @@ def test_brazilian(size, tmp_path):
     assert 0.05 * MATERIAL["pb_ten"] < s["tensile_strength_pa"] < MATERIAL["pb_ten"]
     assert s["cracks_tension"] > 0
     assert json.loads((tmp_path / "bz" / "summary.json").read_text())["tensile_strength_pa"]
-    assert (tmp_path / "bz" / "report.html").is_file()
+    check_report(tmp_path / "bz", "tensile strength", 'pb_ten = "4 MPa"')
+    assert s["broken_bond_fraction"] == (s["cracks_tension"] + s["cracks_shear"]) / s["bonds"]
 
 
 def test_brazilian_needs_a_disc():

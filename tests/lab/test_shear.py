@@ -46,7 +46,11 @@ def test_planar_joint_peak_and_residual_are_mu_sigma(planar):
     # block's inertia (the reaction swings by ~1.5% as contacts slip).
     assert s["peak_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=0.05)
     assert s["residual_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=0.05)
-    assert s["patton_peak_shear_stress_pa"] == pytest.approx(MU * SIGMA, rel=1e-12)
+    # Patton (mu sigma_n on a level planar joint) at the normal stress of the peak, and at
+    # sigma_n0 beside it.
+    sn_peak = s["normal_stress_at_peak_pa"]
+    assert s["patton_peak_shear_stress_pa"] == pytest.approx(MU * sn_peak, rel=1e-12)
+    assert s["patton_peak_shear_stress_at_sigma_n0_pa"] == pytest.approx(MU * SIGMA, rel=1e-12)
 
 
 def test_cnl_servo_holds_the_normal_stress(planar):
@@ -54,7 +58,7 @@ def test_cnl_servo_holds_the_normal_stress(planar):
     # Within SERVO[box] of the target throughout the shearing.
     err = np.abs(h.normal_stress_pa - SIGMA) / SIGMA
     assert err.max() <= SERVO[box]
-    assert s["normal_stress_max_error"] == pytest.approx(err.max(), rel=1e-9)
+    assert s["normal_stress_max_error_fraction"] == pytest.approx(err.max(), rel=1e-9)
     assert s["boundary_condition"] == "CNL"
 
 
@@ -131,13 +135,14 @@ def test_run_folder_files(planar):
         "cracks_shear",
         "broken_bond_fraction",
         "joint_contacts",
-        "kinetic_energy_j",
+        "kinetic_energy_j_per_m",
     ]:
         assert col in h.columns, col
     assert h.shear_displacement_m.iloc[-1] >= 0.6e-3
     assert not (out / "checkpoint").exists()  # cleared once the run finished
     report = (out / "report.html").read_text()
     assert "shear_stress.png" in report and "force_chains_peak.png" in report
+    assert report.count('<img src="data:image/png;base64,') == 8
 
 
 def test_vtp_snapshots_hold_the_specimen(planar):
@@ -170,8 +175,11 @@ def test_vtp_snapshots_hold_the_specimen(planar):
 def test_summary_reports_the_inertial_number(planar):
     _, s, _, _ = planar
     v = s["shear_velocity_m_per_s"]
-    assert s["inertial_number"] == pytest.approx(v * math.sqrt(2650.0 / SIGMA) / 10, rel=1e-12)
-    assert s["inertial_number"] == pytest.approx(5e-5, rel=1e-12)
+    # The set one at sigma_n0; the measured one (at the applied normal stress) beside it.
+    i_set = s["inertial_number_set"]
+    assert i_set == pytest.approx(v * math.sqrt(2650.0 / SIGMA) / 10, rel=1e-12)
+    assert i_set == pytest.approx(5e-5, rel=1e-12)
+    assert s["inertial_number"] == pytest.approx(i_set, rel=0.02)
 
 
 @pytest.mark.validation

@@ -51,7 +51,11 @@ def cns(request, tmp_path_factory):
 def test_peak_follows_patton(cnl):
     s, _ = cnl
     patton = SIGMA0 * math.tan(math.atan(MU) + math.radians(ANGLE))
-    assert s["patton_peak_shear_stress_pa"] == pytest.approx(patton, rel=1e-12)
+    assert s["patton_peak_shear_stress_at_sigma_n0_pa"] == pytest.approx(patton, rel=1e-12)
+    # CNL: the criterion at the normal stress of the peak differs only by the servo's error.
+    assert s["patton_peak_shear_stress_pa"] == pytest.approx(
+        s["normal_stress_at_peak_pa"] / SIGMA0 * patton, rel=1e-12
+    )
     # Within 15% of Patton (measured +4.8%; +5.2% in the small box). No bond breaks: the teeth
     # stay intact.
     assert s["peak_shear_stress_pa"] == pytest.approx(patton, rel=0.15)

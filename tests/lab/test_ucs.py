@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
+from reports import check_report
 from specimens import SIZES, build, copy, material, packing, sizes
 
 from jointlab.lab.platen.ucs import UCSConfig, compress, run_ucs, summarize
@@ -74,6 +75,7 @@ def test_run_folder(size, tmp_path):
     assert 0.0 < s["poisson_ratio"] < 0.5
     # The share of time inside the engine is reported (a timing, so not asserted on).
     assert 0.0 < s["engine_fraction"] <= 1.0
+    check_report(out, "ucs", "strain_rate = ")
 
 
 def test_modulus_scales_with_the_effective_modulus(size):

@@ -1,6 +1,7 @@
-"""PNG plots are real images of a sensible size; report.html shows the summary with units and
-links only to files that exist."""
+"""PNG plots are real images of a sensible size; report.html shows the summary grouped, with
+units, and holds its figures (it links to nothing)."""
 
+import base64
 import re
 import struct
 from html.parser import HTMLParser
@@ -107,7 +108,7 @@ class Links(HTMLParser):
         a = dict(attrs)
         if tag == "img":
             self.img.append(a["src"])
-        if tag == "a":
+        if "href" in a:
             self.href.append(a["href"])
 
 
@@ -125,6 +126,8 @@ def test_report(tmp_path, shear_data):
         "peak_dilation_angle_deg": 8.5,
         "particles": 1200,
         "residual_shear_stress_pa": None,
+        "shear_velocity_m_per_s": 3.885e-2,
+        "broken_bond_fraction": 0.0125,
         "note": "<b>not html</b>",
     }
     run.write_summary(summary)
@@ -143,17 +146,26 @@ def test_report(tmp_path, shear_data):
     html = path.read_text()
     parser = Links()
     parser.feed(html)
-    assert parser.img == ["shear.png"]
-    for link in parser.img + parser.href:
-        assert (run.root / link).is_file(), link
-    assert "history.parquet" in parser.href and "particles.pvd" in parser.href
-    assert "config.toml" in parser.href and "provenance.json" in parser.href
-    # summary with display units; SI keys kept; no HTML injection
+    # The figure is in the page, bit for bit; the page links to nothing.
+    assert len(parser.img) == 1 and parser.href == []
+    prefix = "data:image/png;base64,"
+    assert parser.img[0].startswith(prefix)
+    assert base64.b64decode(parser.img[0][len(prefix) :]) == run.path("shear.png").read_bytes()
+    # The files are named as text, to be found beside the page.
+    for name in ("history.parquet", "particles.pvd", "config.toml", "provenance.json"):
+        assert f"<code>{name}</code>" in html
+    # Without a headline of its own the strength group leads; then the figures, the summary
+    # grouped by meaning with display units; SI keys kept; no HTML injection.
+    assert html.index('<table class="headline">') < html.index("<img") < html.index("<h2>Summary")
     assert re.search(r"peak shear stress</td><td[^>]*>1\.234</td><td>MPa", html)
     assert re.search(r"shear displacement at peak</td><td[^>]*>1\.1</td><td>mm", html)
+    assert re.search(r"shear velocity</td><td[^>]*>38\.85</td><td>mm/s", html)
+    assert re.search(r"broken bond fraction</td><td[^>]*>1\.25</td><td>%", html)
+    groups = re.findall(r'<th colspan="4">([^<(]+)', html)
+    assert groups[0] == "Strength" and groups[-1] == "Other"
     assert "1,200" in html and "&lt;b&gt;not html&lt;/b&gt;" in html
     assert "Direct shear &lt;CNL&gt;" in html
-    assert "normal_stress_pa = 1000000.0" in html  # the resolved config
+    assert "normal_stress_pa = 1000000.0" in html  # the resolved config, as written
     assert "git_revision" in html and "missing figure: missing.png" in html
     # the report also works on a bare path and an explicit config dict
     write_report(run.root, "again", summary={}, config={"a": 1, "b": None})

@@ -2,6 +2,8 @@
 
 import json
 import math
+import os
+import stat
 import tomllib
 
 import numpy as np
@@ -11,7 +13,8 @@ from pydantic import BaseModel
 
 from jointlab.errors import JointlabError
 from jointlab.results import ResultsError, RunFolder
-from jointlab.results.files import atomic_write, display_factor, summary_unit
+from jointlab.results.display import summary_unit
+from jointlab.results.files import atomic_write, display_factor
 
 
 def test_new_folder_and_non_empty_refused(tmp_path):
@@ -192,3 +195,21 @@ def test_helpers(tmp_path):
     assert summary_unit("peak_shear_stress_pa") == ("MPa", 1e6)
     assert summary_unit("k_cns_pa_per_m") == ("GPa/m", 1e9)
     assert summary_unit("particles") == ("", 1.0)
+    assert summary_unit("shear_velocity_m_per_s") == ("mm/s", 1e-3)
+    assert summary_unit("broken_bond_fraction") == ("%", 0.01)
+    assert summary_unit("porosity") == ("%", 0.01)
+    assert summary_unit("tilt_rad")[0] == "deg"
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_atomic_writes_keep_the_umask(tmp_path, umask):
+    # A temp file from tempfile.mkstemp is 0600 whatever the umask; renamed, it hid summary.json
+    # and every .vtp from colleagues while the PNGs beside them were readable.
+    old = os.umask(umask)
+    try:
+        p = atomic_write(tmp_path / "summary.json", "{}")
+        plain = tmp_path / "plain.txt"
+        plain.write_text("x")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(p.stat().st_mode) == stat.S_IMODE(plain.stat().st_mode) == 0o666 & ~umask

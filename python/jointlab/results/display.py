@@ -26,6 +26,7 @@ SUFFIX_UNITS = (
     ("_m_per_s", "mm/s", 1e-3),
     ("_n_per_m", "kN/m", 1e3),
     ("_j_per_m", "J/m", 1.0),
+    ("_per_s", "1/s", 1.0),
     ("_pa", "MPa", 1e6),
     ("_m", "mm", 1e-3),
     ("_deg", "deg", 1.0),
