@@ -17,7 +17,11 @@ import pandas as pd
 import pytest
 from shear_configs import SMALL, config
 
+from jointlab.engine import World
+from jointlab.lab.shear import run as shear
 from jointlab.lab.shear.run import run_shear
+from jointlab.results.vtk import read_vtp
+from jointlab.specimen.jointed import LAW_NAMES
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "results.md"
 MU, SIGMA = 0.5, 1e6
@@ -176,3 +180,41 @@ def test_docs_name_exactly_the_files(folder):
     assert absent == ["checkpoint/"]
     # The names the text gives as examples are names this run wrote.
     assert {"snapshots/particles_0000_u0.1mm.vtp", "snapshots/particles_peak.vtp"} <= set(files)
+
+
+def test_contacts_name_their_law_codes(folder):
+    out, _, _ = folder
+    c = read_vtp(out / "snapshots" / "contacts_peak.vtp")
+    assert c["field_data"]["law_names"] == list(LAW_NAMES)
+    # Rock contacts inside the blocks and smooth joints across the planar joint.
+    assert set(c["cell_data"]["law"]) == {LAW_NAMES.index("rock"), LAW_NAMES.index("joint")}
+
+
+def test_law_names_are_the_worlds_own_order():
+    # World.define_law gives a defined name its index back (redefining it, here on a copy of
+    # the specimen): every law the jointed specimen has sits where LAW_NAMES says.
+    cfg = config(specimen=SMALL)
+    js = shear.build_jointed_specimen(cfg.specimen, cfg.material, cfg.joint, threads=1)
+    world = World.from_bytes(js.world.to_bytes())
+    laws = {
+        "rock": cfg.material.rock_law(),
+        "platen": cfg.material.platen_law(),
+        "joint": cfg.joint.law.engine_law(),
+    }
+    assert {name: law.define(world, name) for name, law in laws.items()} == {
+        name: LAW_NAMES.index(name) for name in laws
+    }
+
+
+def test_docs_name_exactly_the_summary_keys(folder):
+    _, s, _ = folder
+    doc = (DOCS.parent / "shear.md").read_text()
+    table = doc[doc.index("## summary.json") : doc.index("## Figures and report")]
+    documented = [
+        name
+        for line in table.splitlines()
+        if line.startswith("| `")
+        for name in re.findall(r"`([^`]+)`", line.split(" | ")[0])
+    ]
+    assert sorted(set(s) - set(documented)) == []
+    assert sorted(set(documented) - set(s)) == []

@@ -116,3 +116,20 @@ def test_snapshot_cracks(tmp_path):
     np.testing.assert_array_equal(cr["points"][:, 0], ref["x"])
     assert cr["point_data"]["mode"].tolist() == [0]
     np.testing.assert_array_equal(cr["point_data"]["normal_stress"], ref["normal_stress"])
+
+
+def test_contacts_carry_the_law_legend(tmp_path):
+    # The law codes' names travel in the file as a VTK string array of field data: each name's
+    # bytes and a NUL, behind the block's size, as vtkXMLWriter writes a vtkStringArray.
+    names = ("rock", "platen", "joint")
+    run = RunFolder(tmp_path / "run")
+    files = run.snapshots(law_names=names).write(squeezed_world(), 0.0)
+    c = read_vtp(files["contacts"])
+    assert c["field_data"] == {"law_names": list(names)}
+    assert set(c["cell_data"]["law"]) <= set(range(len(names)))
+    root = ET.parse(files["contacts"]).getroot()
+    array = root.find("PolyData/FieldData/DataArray")
+    assert (array.get("type"), array.get("NumberOfTuples")) == ("String", "3")
+    # Without a legend there is no field data.
+    plain = RunFolder(tmp_path / "plain").snapshots().write(squeezed_world(), 0.0)
+    assert read_vtp(plain["contacts"])["field_data"] == {}

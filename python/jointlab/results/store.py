@@ -300,16 +300,17 @@ class RunFolder:
         self._tracked[key] = h
         return h
 
-    def snapshots(self, subdir: str = "snapshots"):
+    def snapshots(self, subdir: str = "snapshots", *, law_names=()):
         """A :class:`jointlab.results.vtk.Snapshots` writing VTK snapshots of a world into
-        ``subdir`` and .pvd series into the folder; cut back to the checkpoint on resume."""
+        ``subdir`` and .pvd series into the folder; cut back to the checkpoint on resume.
+        ``law_names``: the world's contact laws by index, the legend of the ``law`` codes."""
         from jointlab.results.vtk import Snapshots
 
         key = f"snapshots:{subdir}"
         saved = None
         if self.resuming:
             saved = (self.checkpoint_state or {}).get("tracked", {}).get(key)
-        s = Snapshots(self.root, subdir=subdir, entries=saved)
+        s = Snapshots(self.root, subdir=subdir, entries=saved, law_names=law_names)
         self._tracked[key] = s
         return s
 

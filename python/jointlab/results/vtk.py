@@ -18,7 +18,7 @@ from __future__ import annotations
 import base64
 import os
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import quoteattr
@@ -70,6 +70,22 @@ def _data_array(arr: np.ndarray, name: str | None = None) -> str:
     return f'<DataArray {attrs} format="binary">{payload}</DataArray>'
 
 
+def _field_data(arrays: Mapping[str, Sequence[str]]) -> list[str]:
+    """<FieldData> of string arrays (one value per tuple), as VTK writes a vtkStringArray in
+    binary: each string's UTF-8 bytes followed by a NUL, the whole block behind its size."""
+    if not arrays:
+        return []
+    out = ["<FieldData>"]
+    for name, values in arrays.items():
+        raw = b"".join(str(v).encode("utf-8") + b"\0" for v in values)
+        payload = base64.b64encode(np.uint64(len(raw)).astype("<u8").tobytes() + raw).decode()
+        out.append(
+            f'<DataArray type="String" Name={quoteattr(name)} NumberOfTuples="{len(values)}"'
+            f' format="binary">{payload}</DataArray>'
+        )
+    return [*out, "</FieldData>"]
+
+
 def _points3(what: str, xy: Any) -> np.ndarray:
     p = np.asarray(xy, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] not in (2, 3):
@@ -87,6 +103,7 @@ def _write_polydata(
     lines: np.ndarray | None,
     point_data: Mapping[str, Any],
     cell_data: Mapping[str, Any],
+    field_data: Mapping[str, Sequence[str]] | None = None,
 ) -> Path:
     n = len(points)
     n_cells = n if verts else (len(lines) if lines is not None else 0)
@@ -96,6 +113,7 @@ def _write_polydata(
         '<?xml version="1.0"?>',
         '<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">',
         "<PolyData>",
+        *_field_data(field_data or {}),
         f'<Piece NumberOfPoints="{n}" NumberOfVerts="{n if verts else 0}"'
         f' NumberOfLines="{0 if verts else n_cells}" NumberOfStrips="0" NumberOfPolys="0">',
         "<PointData>",
@@ -143,9 +161,11 @@ def write_contacts(
     p_a: Any,
     p_b: Any,
     cell_data: Mapping[str, Any] | None = None,
+    field_data: Mapping[str, Sequence[str]] | None = None,
 ) -> Path:
     """Contacts as line cells from ``p_a[i]`` to ``p_b[i]`` (usually the two disc centres), with
-    per-contact arrays such as normal_force (N/m, compression positive): force chains."""
+    per-contact arrays such as normal_force (N/m, compression positive): force chains.
+    ``field_data``: string arrays of the whole file (the legend of a code array)."""
     a = _points3("p_a", p_a)
     b = _points3("p_b", p_b)
     check_lengths(f"write_contacts {Path(path).name}", {"p_a": a, "p_b": b})
@@ -154,7 +174,13 @@ def write_contacts(
     pts[0::2], pts[1::2] = a, b
     lines = np.arange(2 * m, dtype=np.int64).reshape(m, 2)
     return _write_polydata(
-        path, pts, verts=False, lines=lines, point_data={}, cell_data=dict(cell_data or {})
+        path,
+        pts,
+        verts=False,
+        lines=lines,
+        point_data={},
+        cell_data=dict(cell_data or {}),
+        field_data=field_data,
     )
 
 
@@ -179,14 +205,20 @@ def write_segments(
 def read_vtp(path: str | os.PathLike) -> dict[str, Any]:
     """Read a .vtp written here (binary or ASCII DataArrays, uncompressed) back to numpy:
     ``{"points": (N, 3), "point_data": {...}, "cell_data": {...}, "verts": {...},
-    "lines": {...}}`` where verts and lines hold ``connectivity`` and ``offsets``."""
+    "lines": {...}, "field_data": {...}}`` where verts and lines hold ``connectivity`` and
+    ``offsets`` and field data string arrays are lists of str."""
     root = ET.parse(path).getroot()
     if root.get("type") != "PolyData" or root.get("compressor"):
         raise ResultsError(f"{path}: not an uncompressed VTK PolyData file")
     header = np.dtype(_NUMPY_TYPES[root.get("header_type", "UInt32")])
     piece = root.find("PolyData/Piece")
 
-    def decode(el: ET.Element) -> np.ndarray:
+    def decode(el: ET.Element) -> Any:
+        if el.get("type") == "String":
+            raw = base64.b64decode((el.text or "").strip())
+            size = int(np.frombuffer(raw[: header.itemsize], header)[0])
+            text = raw[header.itemsize : header.itemsize + size].decode("utf-8")
+            return text.split("\0")[: int(el.get("NumberOfTuples", "0"))]
         dtype = _NUMPY_TYPES[el.get("type")]
         text = (el.text or "").strip()
         if el.get("format") == "ascii":
@@ -198,8 +230,8 @@ def read_vtp(path: str | os.PathLike) -> dict[str, Any]:
         comps = int(el.get("NumberOfComponents", "1"))
         return arr.reshape(-1, comps) if comps > 1 else arr
 
-    def group(tag: str) -> dict[str, np.ndarray]:
-        el = piece.find(tag)
+    def group(tag: str, parent: ET.Element = piece) -> dict[str, Any]:
+        el = parent.find(tag)
         return {} if el is None else {d.get("Name"): decode(d) for d in el.findall("DataArray")}
 
     return {
@@ -208,6 +240,7 @@ def read_vtp(path: str | os.PathLike) -> dict[str, Any]:
         "cell_data": group("CellData"),
         "verts": group("Verts"),
         "lines": group("Lines"),
+        "field_data": group("FieldData", root.find("PolyData")),
     }
 
 
@@ -265,9 +298,18 @@ class Snapshots:
 
     KINDS = ("particles", "contacts", "cracks", "walls")
 
-    def __init__(self, folder: str | os.PathLike, subdir: str = "snapshots", entries=None):
+    def __init__(
+        self,
+        folder: str | os.PathLike,
+        subdir: str = "snapshots",
+        entries=None,
+        law_names: Sequence[str] = (),
+    ):
         self.folder = Path(folder)
         self.subdir = subdir
+        # The names of the contact laws by index: the legend of the contacts' ``law`` codes,
+        # written into every contacts file as the field data array ``law_names``.
+        self.law_names = tuple(law_names)
         (self.folder / subdir).mkdir(parents=True, exist_ok=True)
         saved = entries or {}
         # On resume each series is cut back to the checkpoint; later files get overwritten.
@@ -322,6 +364,7 @@ class Snapshots:
                 "a": a,
                 "b": b,
             },
+            {"law_names": self.law_names} if self.law_names else None,
         )
         cr = world.cracks()
         files["cracks"] = write_points(

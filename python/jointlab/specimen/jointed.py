@@ -16,6 +16,7 @@ import numpy as np
 from jointlab.specimen.config import MaterialConfig, PackingConfig
 from jointlab.specimen.divider import BLOCKS, Divider
 from jointlab.specimen.genesis import Specimen, build_specimen
+from jointlab.specimen.genesis_stages import ROCK_LAWS
 from jointlab.specimen.interface import interface_numbers
 from jointlab.specimen.joint_config import JointConfig
 from jointlab.specimen.joints import (
@@ -30,6 +31,11 @@ from jointlab.specimen.steering import Progress
 
 # The joint's law in the world (rock 0 and platen 1 come first).
 JOINT_LAW = "joint"
+# The laws of a jointed specimen's world by index (World.define_law numbers them as they are
+# defined): the rock and the platens (genesis), the joint (added before the bonds, or cut after
+# them), then with shear box genesis the temporary divider's and the upper block's own rock.
+# The legend of the ``law`` codes in the VTK contacts files (docs/results.md).
+LAW_NAMES = (ROCK_LAWS[0], "platen", JOINT_LAW, "divider", ROCK_LAWS[1])
 
 
 @dataclass

@@ -47,7 +47,12 @@ from jointlab.results.progress import Progress
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
 from jointlab.specimen.joint_config import JointConfig, SmoothJointConfig
-from jointlab.specimen.jointed import JOINT_LAW, JointedSpecimen, build_jointed_specimen
+from jointlab.specimen.jointed import (
+    JOINT_LAW,
+    LAW_NAMES,
+    JointedSpecimen,
+    build_jointed_specimen,
+)
 from jointlab.theory.bandis import fit_hyperbola
 from jointlab.units import Stress, Velocity
 
@@ -412,7 +417,7 @@ def run_closure(
     write_history(run, res.history)
     run.write_cracks(js.world.cracks())
     run.write_summary(summary)
-    run.snapshots().write(js.world, js.world.time, "end")
+    run.snapshots(law_names=LAW_NAMES).write(js.world, js.world.time, "end")
     figs = figures(run, cfg, js, res)
     tables = [("History", "history.csv")]
     write_report(run, "Joint closure test", summary, cfg, figures=figs, tables=tables)

@@ -14,6 +14,7 @@ from jointlab.results.progress import Progress, StageLog
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
 from jointlab.specimen import Specimen, build_specimen
+from jointlab.specimen.jointed import LAW_NAMES
 from jointlab.theory.inertial import QUASI_STATIC_LIMIT, inertial_number
 from jointlab.units import Rate, Stress
 
@@ -167,7 +168,9 @@ def run_specimen_test(
     write_history(run, result)
     run.write_cracks(specimen.world.cracks())
     run.write_summary(summary)
-    run.snapshots().write(specimen.world, specimen.world.time, "end")
+    # A specimen without a joint has the rock and the platens only.
+    snaps = run.snapshots(law_names=LAW_NAMES[:2])
+    snaps.write(specimen.world, specimen.world.time, "end")
     figs = standard_figures(run, specimen, result, stress_label, strain_label)
     write_report(run, title, summary, cfg, figures=figs, tables=[("History", "history.csv")])
     return summary

@@ -33,7 +33,7 @@ from jointlab.results.checkpoint import Checkpointer
 from jointlab.results.files import atomic_write
 from jointlab.results.progress import Progress, StageLog
 from jointlab.results.store import CHECKPOINT_DIR, RunFolder, read_checkpoint_state
-from jointlab.specimen.jointed import build_jointed_specimen
+from jointlab.specimen.jointed import LAW_NAMES, build_jointed_specimen
 from jointlab.theory.inertial import QUASI_STATIC_LIMIT
 
 # Consolidation cycles in blocks of this many steps between looks at the servo.
@@ -264,7 +264,7 @@ def run_shear(
         w.threads = cfg.threads
         box, gauge = _restore(state)
     hist = run.history()
-    snaps = run.snapshots()
+    snaps = run.snapshots(law_names=LAW_NAMES)
     loop = ShearLoop(w, box, gauge, cfg, state, run.root)
     bar = Progress(
         f"shear {cfg.normal.stress / 1e6:g} MPa",
