@@ -15,7 +15,7 @@ from jointlab.theory.patton import patton_peak_shear_strength
 
 def test_dilation_angle_is_the_climb_before_the_peak():
     # A joint climbing at +4 deg up to its peak at 1 mm, then dropping off the asperity at -17
-    # deg: a window centred on the peak read the drop (-16.6 deg in the saw-tooth).
+    # deg: a window centred on the peak reads the drop (once -16.6 deg for a +4 deg climb).
     u = np.linspace(0.0, 2e-3, 401)
     k = 200
     dn = np.where(u <= u[k], u * math.tan(math.radians(4.0)), 0.0)

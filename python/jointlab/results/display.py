@@ -73,9 +73,10 @@ GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
         "Strength",
         (
             "peak_*stress_pa",
-            "peak_at_end",
             "shear_displacement_at_peak_m",
             "normal_stress_at_peak_pa",
+            "peak_at_end",
+            "residual_shear_stress_pa",
             "residual_*stress_pa",
             "ucs_pa",
             "tensile_strength_pa",
@@ -86,7 +87,11 @@ GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     (
         "Against the criteria (difference = (measured - criterion) / criterion)",
         (
+            "barton_peak_shear_stress_pa",
+            "barton_difference_percent",
             "barton_*",
+            "patton_peak_shear_stress_pa",
+            "patton_difference_percent",
             "patton_*",
             "basic_friction_*",
             "residual_difference_percent",
@@ -95,7 +100,7 @@ GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ),
     (
         "Deformation",
-        ("*dilation*", "*modulus*", "poisson_ratio", "*normal_displacement*", "*closure*"),
+        ("*dilation*", "*modulus*", "poisson_ratio", "*normal_displacement*", "*closure_m"),
     ),
     (
         "Loading",
