@@ -6,7 +6,9 @@
   writes, plain values, display units)
 - :mod:`~jointlab.results.vtk`: VTK .vtp snapshots and .pvd series for ParaView
 - :mod:`~jointlab.results.plots`: PNG plots (curves, force chains, crack maps, profiles)
-- :mod:`~jointlab.results.report`: report.html showing all of it
+- :mod:`~jointlab.results.report`: report.html showing all of it, standalone (figures embedded)
+- :mod:`~jointlab.results.display`: how it shows numbers (summary groups and display units, a
+  config in config units)
 - :mod:`~jointlab.results.progress`: a progress line for long loops
 - :mod:`~jointlab.results.checkpoint`: atomic checkpoints and resume
 

@@ -184,12 +184,6 @@ def summary_groups(
     return out
 
 
-def headline_row(label: str, key: str, summary: Mapping[str, Any]) -> dict[str, str]:
-    """A headline line: ``label`` and the value of summary ``key`` in its display unit."""
-    row = summary_row(key, summary.get(key))
-    return {"label": label, "text": f"{row['value']} {row['unit']}".strip()}
-
-
 # Config quantity kind (jointlab.units) -> (display unit, SI value per display unit). The units
 # are ones the config reader accepts, so the shown config can be pasted back into a file.
 KIND_UNITS = {
