@@ -14,6 +14,7 @@ from jointlab.results.progress import Progress, StageLog
 from jointlab.results.report import write_report
 from jointlab.results.store import RunFolder
 from jointlab.specimen import Specimen, build_specimen
+from jointlab.specimen.jointed import LAW_NAMES
 from jointlab.theory.inertial import QUASI_STATIC_LIMIT, inertial_number
 from jointlab.units import Rate, Stress
 
@@ -126,21 +127,10 @@ def standard_figures(
     return figs
 
 
-def crack_summary(specimen: Specimen) -> dict[str, float]:
-    tension, shear = specimen.world.crack_counts()
-    intact, installed = specimen.world.bond_counts()
-    return {
-        "cracks_tension": tension,
-        "cracks_shear": shear,
-        "broken_bond_fraction": (installed - intact) / installed if installed else 0.0,
-    }
-
-
 def specimen_summary(specimen: Specimen) -> dict[str, float]:
     return {
         "particles": specimen.particles,
         "porosity": specimen.porosity,
-        "bonds": specimen.bonds,
         "specimen_width_m": specimen.width,
         "specimen_height_m": specimen.height,
         "generation_seconds": specimen.seconds,
@@ -177,9 +167,11 @@ def run_specimen_test(
     write_history(run, result)
     run.write_cracks(specimen.world.cracks())
     run.write_summary(summary)
-    run.snapshots().write(specimen.world, specimen.world.time, "end")
+    # A specimen without a joint has the rock and the platens only.
+    snaps = run.snapshots(law_names=LAW_NAMES[:2])
+    snaps.write(specimen.world, specimen.world.time, "end")
     figs = standard_figures(run, specimen, result, stress_label, strain_label)
-    write_report(run, title, summary, figures=figs, tables=[("History", "history.csv")])
+    write_report(run, title, summary, cfg, figures=figs, tables=[("History", "history.csv")])
     return summary
 
 

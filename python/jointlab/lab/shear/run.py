@@ -24,6 +24,7 @@ import numpy as np
 from jointlab.config import load_config
 from jointlab.engine import World
 from jointlab.errors import JointlabError
+from jointlab.lab.cracks import crack_summary
 from jointlab.lab.shear.box import ShearBox, build_shear_box
 from jointlab.lab.shear.config import ShearConfig
 from jointlab.lab.shear.measure import ShearGauge, circle_centres
@@ -32,7 +33,7 @@ from jointlab.results.checkpoint import Checkpointer, DamagedCheckpoint, checkpo
 from jointlab.results.files import atomic_write
 from jointlab.results.progress import Progress, StageLog
 from jointlab.results.store import CHECKPOINT_DIR, RunFolder
-from jointlab.specimen.jointed import build_jointed_specimen
+from jointlab.specimen.jointed import LAW_NAMES, build_jointed_specimen
 from jointlab.theory.inertial import QUASI_STATIC_LIMIT
 
 # Consolidation cycles in blocks of this many steps between looks at the servo.
@@ -81,9 +82,6 @@ class ShearLoop:
 
     def row(self) -> dict[str, float]:
         w, box = self.w, self.box
-        tension, shear = w.crack_counts()
-        intact = w.bond_counts()[0]
-        intact0 = self.state["bonds_at_start"]
         row = {
             "step": w.step,
             "time_s": w.time,
@@ -94,12 +92,13 @@ class ShearLoop:
         if len(box.tops) > 1:
             row["tilt_rad"] = box.tilt(w)
         row |= self.gauge.sample(w)
+        cracks = crack_summary(w)
         row |= {
             "particles_lost": box.lost_particles(w),
-            "cracks_tension": tension,
-            "cracks_shear": shear,
-            "broken_bond_fraction": (intact0 - intact) / intact0 if intact0 else 0.0,
-            "kinetic_energy_j": w.energy()["kinetic"],
+            "cracks_tension": cracks["cracks_tension"],
+            "cracks_shear": cracks["cracks_shear"],
+            "broken_bond_fraction": cracks["broken_bond_fraction"],
+            "kinetic_energy_j_per_m": w.energy()["kinetic"],
         }
         return row
 
@@ -223,8 +222,6 @@ def _setup(cfg: ShearConfig, base_dir: Path | None, progress) -> tuple:
         "specimen": js.summary(),
         "consolidation_steps": steps,
         "joint_section_scale": js.section_scale,
-        # Bonds when shearing starts (those cut by the joint are not counted as broken).
-        "bonds_at_start": w.bond_counts()[0],
         "last_displacement_m": 0.0,
         "steps": 0,
         "snapshots_done": 0,
@@ -284,7 +281,7 @@ def run_shear(
         w.threads = cfg.threads
         box, gauge = _restore(state)
     hist = run.history()
-    snaps = run.snapshots()
+    snaps = run.snapshots(law_names=LAW_NAMES)
     loop = ShearLoop(w, box, gauge, cfg, state, run.root)
     bar = Progress(
         f"shear {cfg.normal.stress / 1e6:g} MPa",
