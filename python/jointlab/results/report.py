@@ -168,7 +168,7 @@ def _table_info(root: Path, caption: str, filename: str) -> dict[str, Any]:
     return {"caption": caption, "files": files, "rows": rows, "columns": columns}
 
 
-def _embedded(path: Path) -> str:
+def embedded_image(path: Path) -> str:
     """A figure file as a data URI (PNG, or SVG by its suffix), so the page holds it."""
     mime = "image/svg+xml" if path.suffix.lower() == ".svg" else "image/png"
     return f"data:{mime};base64,{base64.b64encode(path.read_bytes()).decode('ascii')}"
@@ -225,7 +225,7 @@ def write_report(
         path = root / file
         if not path.is_file():
             warnings.warn(f"report: figure {file} does not exist in {root}", stacklevel=2)
-        data = _embedded(path) if path.is_file() else None
+        data = embedded_image(path) if path.is_file() else None
         figs.append({"caption": caption, "file": Path(file).as_posix(), "data": data})
     files = [
         {"name": p.relative_to(root).as_posix(), "size": _size(p.stat().st_size)}

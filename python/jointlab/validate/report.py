@@ -1,10 +1,9 @@
 """report.html of a validation folder: the counts, the table of cases (failures first within
-each group) and the curves of every run, with the figures embedded so the file stands alone."""
+each group) and the curves of every run (figures/<run>.png), embedded so the file stands
+alone."""
 
 from __future__ import annotations
 
-import base64
-import io
 from pathlib import Path
 
 import jinja2
@@ -15,6 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from jointlab.results.files import atomic_write  # noqa: E402
+from jointlab.results.report import embedded_image  # noqa: E402
 
 _TEMPLATE = """<!doctype html>
 <html><head><meta charset="utf-8"><title>jointlab validate ({{ s.set }})</title>
@@ -54,11 +54,11 @@ at_most m &le; e (1 + tol); at_least m &ge; e (1 - tol).</p>
 """
 
 
-def _data_uri(fig) -> str:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
+def _saved(fig, path: Path) -> Path:
+    path.parent.mkdir(exist_ok=True)
+    fig.savefig(path, dpi=90, bbox_inches="tight")
     plt.close(fig)
-    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+    return path
 
 
 def _shear_figure(name: str, h: pd.DataFrame):
@@ -92,7 +92,8 @@ def write_validation_report(out: Path, table: pd.DataFrame, summary: dict, lab, 
     for run in lab:
         h = results[run.name].history
         fig = _shear_figure(run.name, h) if run.test == "shear" else _closure_figure(run.name, h)
-        figures.append((run.name, _data_uri(fig)))
+        png = _saved(fig, Path(out) / "figures" / f"{run.name}.png")
+        figures.append((run.name, embedded_image(png)))
     env = jinja2.Environment(autoescape=True)
     html = env.from_string(_TEMPLATE).render(s=summary, groups=groups, figures=figures)
     return atomic_write(Path(out) / "report.html", html)
