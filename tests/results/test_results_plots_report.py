@@ -93,6 +93,25 @@ def test_force_chains_and_crack_map(tmp_path):
         plots.crack_map(tmp_path / "x.png", w.positions, w.radii, {"x": [0.0]})
 
 
+def test_bounds_keep_a_lost_disc_out_of_the_picture(tmp_path, monkeypatch):
+    # Two discs in a 10 mm box and one 100 mm away: with the box as bounds the view is the box.
+    pos = np.array([[2e-3, 2e-3], [8e-3, 8e-3], [100e-3, 5e-3]])
+    r = np.full(3, 1e-3)
+    seen = {}
+    real = plots._save
+
+    def save(fig, path):
+        seen["xlim"] = fig.axes[0].get_xlim()
+        return real(fig, path)
+
+    monkeypatch.setattr(plots, "_save", save)
+    cracks = {"x": [5e-3], "y": [5e-3], "mode": [0]}
+    plots.crack_map(tmp_path / "c.png", pos, r, cracks, bounds=((0, 0), (10e-3, 10e-3)))
+    assert seen["xlim"][1] < 11.0  # mm: the box and a 5% pad, not 101 mm
+    plots.crack_map(tmp_path / "d.png", pos, r, cracks)
+    assert seen["xlim"][1] > 100.0
+
+
 def test_profile(tmp_path):
     x = np.linspace(0, 0.1, 400)
     y = 1e-3 * np.sin(40 * x)

@@ -134,7 +134,9 @@ def two_axes(
     return _save(fig, path)
 
 
-def _specimen_axes(positions: Any, radii: Any, walls: Any, what: str, length_unit: str):
+def _specimen_axes(
+    positions: Any, radii: Any, walls: Any, what: str, length_unit: str, bounds: Any = None
+):
     pos = np.asarray(positions, float)
     r = np.asarray(radii, float)
     if pos.ndim != 2 or pos.shape[1] != 2:
@@ -157,6 +159,11 @@ def _specimen_axes(positions: Any, radii: Any, walls: Any, what: str, length_uni
         )
     )
     lo, hi = (pos - r[:, None]).min(axis=0), (pos + r[:, None]).max(axis=0)
+    if bounds is not None:
+        # The container (a test's box): a disc that left it must not stretch the picture.
+        (bx0, by0), (bx1, by1) = bounds
+        lo = np.maximum(lo, (bx0, by0))
+        hi = np.minimum(hi, (bx1, by1))
     if walls is not None and len(walls):
         seg = np.asarray(walls, float).reshape(-1, 2, 2)
         ax.add_collection(LineCollection(seg / f, colors="k", linewidths=1.5))
@@ -182,11 +189,13 @@ def force_chains(
     max_width: float = 3.0,
     length_unit: str = "mm",
     title: str | None = None,
+    bounds: Any = None,
 ) -> Path:
     """Contact force chains: a line between the centres of each contact pair (a, b), width in
     proportion to |normal_force| (N/m, compression positive), compression and tension in two
-    colours, discs faint, walls ((W, 2, 2) segments) black."""
-    fig, ax, pos, f = _specimen_axes(positions, radii, walls, "force_chains", length_unit)
+    colours, discs faint, walls ((W, 2, 2) segments) black. ``bounds`` ((x0, y0), (x1, y1), m)
+    limits the view to a container, such as the shear box."""
+    fig, ax, pos, f = _specimen_axes(positions, radii, walls, "force_chains", length_unit, bounds)
     a, b = np.asarray(a, np.int64), np.asarray(b, np.int64)
     fn = np.asarray(normal_force, float)
     check_lengths("force_chains", {"a": a, "b": b, "normal_force": fn})
@@ -212,7 +221,9 @@ def force_chains(
     return _save(fig, path)
 
 
-def world_force_chains(path: str | os.PathLike, world: Any, *, title: str | None = None) -> Path:
+def world_force_chains(
+    path: str | os.PathLike, world: Any, *, title: str | None = None, bounds: Any = None
+) -> Path:
     """:func:`force_chains` of an engine world as it is now, with its walls."""
     c = world.contacts()
     return force_chains(
@@ -224,6 +235,7 @@ def world_force_chains(path: str | os.PathLike, world: Any, *, title: str | None
         c["normal_force"],
         walls=world.wall_segments,
         title=title,
+        bounds=bounds,
     )
 
 
@@ -243,12 +255,14 @@ def crack_map(
     walls: Any = None,
     length_unit: str = "mm",
     title: str | None = None,
+    bounds: Any = None,
 ) -> Path:
-    """Cracks over the specimen, coloured by mode (tension red, shear blue). ``cracks`` is
+    """Cracks over the specimen, coloured by mode (tension red, shear blue). ``bounds`` as
+    for :func:`force_chains`. ``cracks`` is
     ``World.cracks()`` or a cracks.csv table (x/x_m, y/y_m, mode, and optionally a, b and
     width/width_m). With a, b and width each crack is drawn as in PFC: a segment of the bond's
     width at the contact point, perpendicular to the line between the two discs."""
-    fig, ax, pos, f = _specimen_axes(positions, radii, walls, "crack_map", length_unit)
+    fig, ax, pos, f = _specimen_axes(positions, radii, walls, "crack_map", length_unit, bounds)
     x, y = _field(cracks, "x", "x_m"), _field(cracks, "y", "y_m")
     mode = _field(cracks, "mode")
     if x is None or y is None or mode is None:

@@ -254,13 +254,23 @@ def cautions(summary: dict) -> list[str]:
     return out
 
 
-def figures(run, cfg, h: pd.DataFrame, summary: dict, world, peak_world, polyline) -> list:
+def figures(
+    run, cfg, h: pd.DataFrame, summary: dict, world, peak_world, polyline, box=None
+) -> list:
     """The run's figures, as (caption, file) in the report's order: the history's curves,
-    then the force chains at the peak, the crack map and the profile."""
+    then the force chains at the peak, the crack map and the profile; the pictures of the
+    specimen show the box (``box``), whatever left it."""
     figs = _history_figures(run, h, summary)
+    bounds = None
+    if box is not None:
+        right = box.width + max(float(h["shear_displacement_m"].max()), 0.0)
+        bounds = ((0.0, 0.0), (right, box.top_y))
     if peak_world is not None:
         plots.world_force_chains(
-            run.path("force_chains_peak.png"), peak_world, title="contact forces at the peak"
+            run.path("force_chains_peak.png"),
+            peak_world,
+            title="contact forces at the peak",
+            bounds=bounds,
         )
         figs.append(("Contact forces at the peak shear stress", "force_chains_peak.png"))
     plots.crack_map(
@@ -269,6 +279,7 @@ def figures(run, cfg, h: pd.DataFrame, summary: dict, world, peak_world, polylin
         world.radii,
         world.cracks(),
         walls=world.wall_segments,
+        bounds=bounds,
     )
     figs.append(("Cracks at the end, coloured by mode", "crack_map.png"))
     plots.profile(run.path("profile.png"), polyline[:, 0], polyline[:, 1], label="joint")
@@ -361,7 +372,8 @@ def finish(run, cfg, world, box, loop, snaps) -> dict:
     summary = summarize(cfg, h, loop.state, world)
     run.write_cracks(world.cracks())
     run.write_summary(summary)
-    figs = figures(run, cfg, h, summary, world, peak_world, np.asarray(loop.state["polyline"]))
+    polyline = np.asarray(loop.state["polyline"])
+    figs = figures(run, cfg, h, summary, world, peak_world, polyline, box)
     title = (
         f"Direct shear ({summary['boundary_condition']}), "
         f"sigma_n0 = {cfg.normal.stress / 1e6:g} MPa"
