@@ -5,7 +5,10 @@ User errors print one or two lines and exit with code 2; nothing prints a traceb
 
 from __future__ import annotations
 
+import errno
+import os
 import sys
+import warnings
 
 import typer
 
@@ -59,17 +62,53 @@ def _user_error_types() -> tuple[type[BaseException], ...]:
     return tuple(types)
 
 
+# Operating-system errors that are the user's to fix (a folder they cannot write, a full disk, a
+# path through a file), not bugs: one line naming the path, exit 2, like any other user error.
+USER_OS_ERRORS = {
+    errno.EACCES,
+    errno.EPERM,
+    errno.EROFS,
+    errno.ENOSPC,
+    errno.EDQUOT,
+    errno.ENOTDIR,
+    errno.EISDIR,
+    errno.ENAMETOOLONG,
+}
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point. Usage errors are click's (usage line + message, exit 2); user errors print
     one line and exit 2; anything else is a bug and keeps its traceback."""
-    try:
-        app(args=argv, prog_name="jointlab")
-    except KeyboardInterrupt:
-        typer.echo("aborted", err=True)
-        sys.exit(130)
-    except _user_error_types() as e:
-        typer.echo(f"error: {_one_line(e)}", err=True)
-        sys.exit(2)
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        try:
+            app(args=argv, prog_name="jointlab")
+        except KeyboardInterrupt:
+            typer.echo("aborted", err=True)
+            sys.exit(130)
+        except _user_error_types() as e:
+            typer.echo(f"error: {_one_line(e)}", err=True)
+            sys.exit(2)
+        except OSError as e:
+            if e.errno not in USER_OS_ERRORS:
+                raise
+            typer.echo(f"error: {_os_line(e)}", err=True)
+            sys.exit(2)
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    # A warning to a user is one line about their input, not the source line that raised it.
+    typer.echo(f"warning: {str(message).strip().splitlines()[0]}", err=True)
+
+
+def _os_line(e: OSError) -> str:
+    path = e.filename if e.filename is not None else "the run folder"
+    reason = e.strerror or os.strerror(e.errno)
+    advice = {
+        errno.ENOSPC: "free some space or choose another --out",
+        errno.EDQUOT: "free some space or choose another --out",
+    }.get(e.errno, "choose another --out or fix the path's permissions")
+    return f"cannot write {path}: {reason} ({advice})"
 
 
 def _one_line(e: BaseException) -> str:

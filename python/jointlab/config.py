@@ -19,9 +19,12 @@ M = TypeVar("M", bound=BaseModel)
 
 
 class StrictModel(BaseModel):
-    """The base of every config model: a key the model does not know is an error."""
+    """The base of every config model: a key the model does not know is an error, and so is a
+    float field given ``inf`` or ``nan`` (TOML writes both; no physical parameter is either, and
+    a non-finite value would run and then vanish from the resolved config.toml, which has no
+    way to write it)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class FrozenModel(StrictModel):
@@ -53,10 +56,11 @@ def validate(data: dict, model: type[M], source: str = "config") -> M:
         return model.model_validate(data)
     except ValidationError as e:
         err = e.errors()[0]
-        loc = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        # A model's own check (no location) names its fields in its message.
+        loc = f"{'.'.join(str(p) for p in err['loc'])}: " if err["loc"] else ""
         more = f" (and {e.error_count() - 1} more)" if e.error_count() > 1 else ""
         msg = err["msg"].removeprefix("Value error, ")
-        raise ConfigError(f"{source}: {loc}: {msg}{more}") from None
+        raise ConfigError(f"{source}: {loc}{msg}{more}") from None
 
 
 def load_config(path: str | Path, model: type[M]) -> M:

@@ -71,20 +71,20 @@ def parse_quantity(value: float | int | str, kind: str) -> float:
         raise KeyError(f"unknown quantity kind {kind!r}; known: {', '.join(sorted(UNITS))}")
     table = UNITS[kind]
     if isinstance(value, bool):
-        raise UnitError(f"{value!r} is not a {kind}")
+        raise UnitError(f"{value!r} is not {_a(kind)}")
     if isinstance(value, int | float):
         number, unit = float(value), None
     elif isinstance(value, str):
         m = _NUMBER.match(value)
         if m is None:
             raise UnitError(
-                f"cannot read {value!r} as a {kind}: expected a number and a unit, "
+                f"cannot read {value!r} as {_a(kind)}: expected a number and a unit, "
                 f"e.g. '1.5 {_example(kind)}'"
             )
         number, unit = float(m.group(1)), m.group(2).replace(" ", "")
     else:
         raise UnitError(
-            f"{value!r} is not a {kind}: give a number or a string like '1.5 {_example(kind)}'"
+            f"{value!r} is not {_a(kind)}: give a number or a string like '1.5 {_example(kind)}'"
         )
     if unit is None or unit == "":
         factor = table["deg"] if kind == "angle" else 1.0
@@ -92,7 +92,7 @@ def parse_quantity(value: float | int | str, kind: str) -> float:
         factor = table[unit]
     else:
         raise UnitError(
-            f"unknown unit {unit!r} for a {kind} in {value!r}; "
+            f"unknown unit {unit!r} for {_a(kind)} in {value!r}; "
             f"accepted: {', '.join(_sample_units(table))}"
         )
     result = number * factor
@@ -122,6 +122,10 @@ def parse_list(value: str | float | list, kind: str) -> list[float]:
             p = f"{m.group(1)} {shared_unit}"
         out.append(parse_quantity(p, kind))
     return out
+
+
+def _a(kind: str) -> str:
+    return f"an {kind}" if kind[0] in "aeiou" else f"a {kind}"
 
 
 def _example(kind: str) -> str:

@@ -9,8 +9,41 @@ from rich.console import Console
 from jointlab.results import Progress, ResultsError
 
 
-def test_quiet_without_a_terminal(capsys):
-    with Progress("shear displacement", 5e-3, unit="mm") as bar:
+def test_plain_lines_off_a_terminal():
+    # Output redirected to a file: no redrawn bar, a plain line at the first update, one every
+    # log_interval and the last at the end, each a whole line of its own (no control codes).
+    buf = io.StringIO()
+    console = Console(file=buf, force_terminal=False, width=40)
+    with Progress(
+        "shear 1 MPa", 5e-3, unit="mm", watch="shear stress", watch_unit="MPa", console=console
+    ) as bar:
+        for i in range(100):
+            bar.update(i * 5e-5, 1e6, steps=i * 10)
+    assert bar.peak == 1e6 and bar.steps == 990
+    lines = buf.getvalue().splitlines()
+    assert len(lines) == 2, lines
+    assert lines[0].startswith("shear 1 MPa 0% 0/5 mm")
+    # Longer than the console's 40 columns, yet not wrapped: one line per report.
+    assert lines[1].startswith("shear 1 MPa 99% 4.95/5 mm  shear stress 1 MPa (peak 1 MPa)")
+    assert "steps/s" in lines[1] and "elapsed" in lines[1]
+    assert "\r" not in buf.getvalue() and "\x1b" not in buf.getvalue() and "#" not in buf.getvalue()
+
+
+def test_plain_lines_come_once_per_log_interval():
+    buf = io.StringIO()
+    bar = Progress(
+        "strain", 0.01, console=Console(file=buf, force_terminal=False), log_interval=0.05
+    )
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 0.26:
+        bar.update((time.monotonic() - t0) * 0.01)
+    bar.close()
+    # First line at once, then one per 0.05 s, and the last: 6 to 8 in 0.26 s.
+    assert 6 <= len(buf.getvalue().splitlines()) <= 8, buf.getvalue()
+
+
+def test_quiet_prints_nothing(capsys):
+    with Progress("shear displacement", 5e-3, unit="mm", enabled=False) as bar:
         for i in range(100):
             bar.update(i * 5e-5, 1e6, steps=i * 10)
     assert not bar.enabled
@@ -81,8 +114,18 @@ def test_stage_log_prints_a_throttled_line_per_stage():
     assert "genesis: expansion, 2,500 steps" in text
     assert "2,750" not in text
     assert "genesis: consolidation" in text
-    # Not a terminal (a log file, a Dask worker): nothing at all.
-    quiet = StageLog("genesis", console=Console(file=io.StringIO(), force_terminal=False))
-    assert not quiet.enabled
-    quiet("expansion", {"steps": 1})
+    # Not a terminal (a log file): a line whenever the stage changes, a repeated stage once
+    # per log_interval.
+    buf = io.StringIO()
+    log = StageLog("genesis", console=Console(file=buf, force_terminal=False))
+    assert log.enabled
+    for steps in (100, 200, 300):
+        log("expansion", {"steps": steps})
+    log("seating", {"steps": 400})
+    log("consolidation under the normal stress", force=True)
+    assert buf.getvalue().splitlines() == [
+        "genesis: expansion, 100 steps",
+        "genesis: seating, 400 steps",
+        "genesis: consolidation under the normal stress",
+    ]
     assert not StageLog("genesis", enabled=False).enabled

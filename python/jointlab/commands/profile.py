@@ -65,6 +65,8 @@ def generate(
         sinusoid_profile,
         write_profile,
     )
+    from jointlab.profiles.generate import tooth_count
+    from jointlab.profiles.profile import ProfileError
 
     chosen = [
         n
@@ -81,33 +83,34 @@ def generate(
             "choose exactly one profile kind: --jrc, --sawtooth, --angles or "
             f"--sine-amplitude (got {', '.join(chosen) or 'none'})"
         )
-    length_m = parse_quantity(length, "length")
+    length_m = _positive(length, "--length")
     seed_i = _number(seed, "--seed", int) if seed is not None else None
-    dx = parse_quantity(spacing, "length") if spacing is not None else None
+    dx = _positive(spacing, "--spacing") if spacing is not None else None
     if jrc is not None:
         prof = phv_profile(
             _number(jrc, "--jrc", float),
             length_m,
             seed=seed_i,
             level=level,
-            **({"spacing": dx} if dx else {}),
+            **({"spacing": dx} if dx is not None else {}),
         )
     elif sine_amplitude is not None:
         prof = sinusoid_profile(
             parse_quantity(sine_amplitude, "length"),
-            parse_quantity(wavelength, "length"),
+            _positive(wavelength, "--wavelength"),
             length_m,
-            **({"spacing": dx} if dx else {}),
+            **({"spacing": dx} if dx is not None else {}),
         )
     else:
-        base_m = parse_quantity(base, "length")
+        base_m = _positive(base, "--base")
         if sawtooth is not None:
             tooth_angles = [math.degrees(parse_quantity(sawtooth, "angle"))]
         else:
             tooth_angles = [math.degrees(a) for a in parse_list(angles, "angle")]
-        count = round(length_m / base_m)
-        if count < 1 or not math.isclose(count * base_m, length_m, rel_tol=1e-6):
-            raise JointlabError(f"--length {length} is not a whole number of --base {base} teeth")
+        try:
+            count = tooth_count(base_m, length_m)
+        except ProfileError as e:
+            raise JointlabError(f"--length {length}, --base {base}: {e}") from None
         seq = [tooth_angles[k % len(tooth_angles)] for k in range(count)]
         prof = irregular_sawtooth_profile(seq, base_m, spacing=dx)
     write_profile(prof, out, unit=unit)
@@ -186,6 +189,14 @@ def plot(
     finally:
         plt.close(fig)
     typer.echo(f"wrote {out}")
+
+
+def _positive(text: str, option: str) -> float:
+    """A length option that must be > 0 (a zero base or spacing has no profile)."""
+    value = parse_quantity(text, "length")
+    if value <= 0:
+        raise JointlabError(f"{option} must be a positive length, got {text!r}")
+    return value
 
 
 def _number(text: str, option: str, kind: type):

@@ -11,6 +11,7 @@ from typing import Annotated
 
 import typer
 
+from jointlab.commands.checks import FORCE_HELP, no_partial_folder, preflight, with_threads
 from jointlab.errors import JointlabError
 from jointlab.units import parse_list
 
@@ -32,8 +33,10 @@ def _print(summary: dict, out: Path) -> None:
 
 
 def shear(
-    config: Annotated[Path, typer.Argument(help="TOML config of the direct shear test")],
-    out: Annotated[Path, typer.Option("--out", help="run folder to write")],
+    config: Annotated[
+        Path, typer.Argument(help="TOML config of the direct shear test (see examples/)")
+    ],
+    out: Annotated[Path, typer.Option("--out", help="run folder to write (docs/results.md)")],
     normal_stress: Annotated[
         str | None,
         typer.Option(help="several normal stresses, e.g. 0.4,1,2MPa: one run each + envelope"),
@@ -44,25 +47,36 @@ def shear(
     scheduler: Annotated[
         str | None, typer.Option(help="address of a running Dask scheduler (default: local)")
     ] = None,
-    workers: Annotated[int | None, typer.Option(help="local Dask workers")] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="local Dask workers (default: cores / threads, one per run)")
+    ] = None,
     overwrite: Annotated[bool, typer.Option(help="replace an existing run folder")] = False,
-    threads: Annotated[int | None, typer.Option(help="engine threads per run")] = None,
-    quiet: Annotated[bool, typer.Option(help="no progress line")] = False,
+    threads: Annotated[
+        int | None, typer.Option(help="engine threads per run, 1-256 (default: the config's)")
+    ] = None,
+    force: Annotated[bool, typer.Option(help=FORCE_HELP)] = False,
+    quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ) -> None:
-    """Shear the jointed specimen of CONFIG (CNL, or CNS with normal.k_cns)."""
+    """Direct shear of a jointed specimen in a shear box, under constant normal load (CNL) or
+    constant normal stiffness (CNS, with normal.k_cns): shear stress, dilation and cracks
+    against shear displacement, beside Barton's JRC-JCS and Patton's strengths.
+
+    Examples: examples/*_shear.toml (each names the study it reproduces and its full size);
+    jointlab demo runs a small one. Docs: docs/shear.md; the run folder: docs/results.md.
+    """
     from jointlab.config import load_config
     from jointlab.lab.shear.config import ShearConfig
 
-    cfg = load_config(config, ShearConfig)
-    if threads is not None:
-        cfg = cfg.model_copy(update={"threads": threads})
+    cfg = with_threads(load_config(config, ShearConfig), threads)
     base = config.resolve().parent
+    preflight(cfg, force=force, base_dir=base)
     if normal_stress is None and k_cns is None:
         from jointlab.lab.shear.run import run_shear
 
-        summary = run_shear(
-            cfg, out, overwrite=overwrite, progress=False if quiet else None, base_dir=base
-        )
+        with no_partial_folder(out):
+            summary = run_shear(
+                cfg, out, overwrite=overwrite, progress=False if quiet else None, base_dir=base
+            )
         _print(summary, out)
         return
     from jointlab.lab.shear.envelope import run_envelope
@@ -96,9 +110,10 @@ def shear(
 
 def resume(
     folder: Annotated[Path, typer.Argument(help="run folder of a killed shear run")],
-    quiet: Annotated[bool, typer.Option(help="no progress line")] = False,
+    quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ) -> None:
-    """Continue a killed shear run from its last checkpoint."""
+    """Continue a killed or interrupted shear run from its last checkpoint, to the history an
+    uninterrupted run writes (docs/shear.md, "Checkpoints and resume")."""
     from jointlab.lab.shear.run import resume_shear
 
     _print(resume_shear(folder, progress=False if quiet else None), folder)
@@ -107,11 +122,15 @@ def resume(
 def demo(
     out: Annotated[Path, typer.Option("--out", help="run folder to write")] = Path("jointlab-demo"),
     overwrite: Annotated[bool, typer.Option(help="replace an existing run folder")] = True,
-    quiet: Annotated[bool, typer.Option(help="no progress line")] = False,
+    quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ) -> None:
-    """The built-in demo: the soft gypsum joint study's joint (JRC 16.8) sheared under CNL at 1 MPa.
+    """The built-in demo: a direct shear test of a JRC 16.8 gypsum joint under CNL at 1 MPa.
 
-    JCS 4.42 MPa, phi_b 37.5 deg, a 40 x 28 mm box of ~4000 discs: a few minutes on 2 cores.
+    After "Exploring micromechanical behaviors of soft rock joints through physical and DEM
+    modeling" (docs/references.md) at reduced size: a 40 x 28 mm box of about 4,200 discs, a
+    PHV profile of JRC 16.8, 1.5 mm of shear in about 300,000 time steps on 2 engine
+    threads; compared with Barton's JRC-JCS peak (JCS 4.42 MPa, phi_b 37.5 deg). Its config is
+    python/jointlab/data/demo_shear.toml; examples/gypsum_jrc16.8_shear.toml is the full set-up.
     """
     from jointlab.config import load_config
     from jointlab.lab.shear.config import ShearConfig
@@ -119,7 +138,8 @@ def demo(
 
     cfg = load_config(DEMO_CONFIG, ShearConfig)
     typer.echo(f"jointlab demo: {DEMO_CONFIG.name} into {out}")
-    summary = run_shear(cfg, out, overwrite=overwrite, progress=False if quiet else None)
+    with no_partial_folder(out):
+        summary = run_shear(cfg, out, overwrite=overwrite, progress=False if quiet else None)
     _print(summary, out)
 
 

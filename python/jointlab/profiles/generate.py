@@ -18,11 +18,21 @@ and Z2 = tan i exactly.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
 
 from jointlab.profiles.profile import Profile, ProfileError
+
+# Steeper asperities than this are refused by no law of geometry but by every rock: a tooth of
+# 80 deg is almost six times as high as half its base, a blade no joint wall holds. Such a
+# profile is generated (a test may want it), with a warning that it is probably a typo.
+STEEP_ASPERITY_DEG = 80.0
+
+# More points than this is no joint profile but a mistake in its length or spacing (a 1 m
+# profile at 0.25 mm has 4,001): refused before the arrays are made.
+MAX_POINTS = 10_000_000
 
 PHV_SPACING_M = 0.25e-3
 """Sampling interval the PHV relation was fitted at (Le et al. 2018)."""
@@ -64,7 +74,7 @@ def phv_profile(
         raise ProfileError(f"jrc must lie between 0 and 20 (the Barton scale), got {jrc}")
     length = _positive(length, "length")
     spacing = _positive(spacing, "spacing")
-    n = int(round(length / spacing)) + 1
+    n = _point_count(length, spacing)
     if n < 3:
         raise ProfileError(f"length {length} m at spacing {spacing} m gives fewer than 3 points")
     if rng is not None and seed is not None:
@@ -117,6 +127,13 @@ def irregular_sawtooth_profile(
     for k, a in enumerate(angles):
         if not (math.isfinite(a) and 0.0 <= a < 90.0):
             raise ProfileError(f"asperity angle {k + 1} is {a} deg; it must be in [0, 90)")
+    steep = [k + 1 for k, a in enumerate(angles) if a > STEEP_ASPERITY_DEG]
+    if steep:
+        warnings.warn(
+            f"asperity angle {angles[steep[0] - 1]:g} deg (tooth {steep[0]}) is steeper than "
+            f"{STEEP_ASPERITY_DEG:g} deg: no rock joint has such teeth; is it a typo?",
+            stacklevel=2,
+        )
     base = _positive(base, "base")
     xs, ys = [0.0], [0.0]
     for k, a in enumerate(angles):
@@ -143,7 +160,7 @@ def sinusoid_profile(
     wavelength = _positive(wavelength, "wavelength")
     length = _positive(length, "length")
     spacing = _positive(spacing, "spacing")
-    n = int(round(length / spacing)) + 1
+    n = _point_count(length, spacing)
     x = np.linspace(0.0, length, max(n, 3))
     y = amplitude * np.sin(2.0 * math.pi * x / wavelength + math.radians(phase_deg))
     return Profile(x, y)
@@ -152,7 +169,7 @@ def sinusoid_profile(
 def _sample_exact(prof: Profile, spacing: float) -> Profile:
     # Sample a piecewise-linear profile on a uniform grid; vertices that fall on the grid are
     # hit exactly because the grid is built from integer multiples, not accumulated sums.
-    n = int(round(prof.length / spacing))
+    n = _point_count(prof.length, spacing) - 1
     if not math.isclose(n * spacing, prof.length, rel_tol=1e-9):
         raise ProfileError(
             f"spacing {spacing} m does not divide the profile length "
@@ -162,6 +179,21 @@ def _sample_exact(prof: Profile, spacing: float) -> Profile:
     return Profile(x, np.interp(x, prof.x, prof.y))
 
 
+def tooth_count(base: float, length: float) -> int:
+    """How many saw-tooth teeth of ``base`` (m) make ``length`` (m); a ProfileError unless a
+    whole number (at least one) does."""
+    base, length = _positive(base, "base"), _positive(length, "length")
+    if not 2 * length / base < MAX_POINTS:  # two vertices per tooth
+        raise ProfileError(
+            f"length {length:.4g} m of {base:.4g} m teeth is {length / base:.3g} teeth, more "
+            f"than {MAX_POINTS // 2:,}: check the length and base units"
+        )
+    count = int(round(length / base))
+    if count < 1 or not math.isclose(count * base, length, rel_tol=1e-6):
+        raise ProfileError(f"length {length} m is not a whole number of {base} m teeth")
+    return count
+
+
 def _teeth(base: float | None, count: int | None, length: float | None) -> tuple[float, int]:
     if base is not None and count is not None and length is not None:
         if not math.isclose(base * count, length, rel_tol=1e-9):
@@ -169,11 +201,7 @@ def _teeth(base: float | None, count: int | None, length: float | None) -> tuple
     if base is not None and count is None:
         if length is None:
             return _positive(base, "base"), 1
-        base = _positive(base, "base")
-        count = int(round(_positive(length, "length") / base))
-        if count < 1 or not math.isclose(count * base, length, rel_tol=1e-6):
-            raise ProfileError(f"length {length} m is not a whole number of {base} m teeth")
-        return base, count
+        return _positive(base, "base"), tooth_count(base, length)
     if count is not None:
         if int(count) < 1:
             raise ProfileError(f"tooth count must be at least 1, got {count}")
@@ -182,6 +210,17 @@ def _teeth(base: float | None, count: int | None, length: float | None) -> tuple
         if length is not None:
             return _positive(length, "length") / int(count), int(count)
     raise ProfileError("a saw-tooth needs the tooth base, or the count and the length")
+
+
+def _point_count(length: float, spacing: float) -> int:
+    """Points of a profile sampled every ``spacing`` over ``length`` (both > 0)."""
+    n = length / spacing + 1
+    if not n <= MAX_POINTS:
+        raise ProfileError(
+            f"length {length:.4g} m at spacing {spacing:.4g} m gives {n:.3g} points, more than "
+            f"{MAX_POINTS:,}: check the length and spacing units"
+        )
+    return int(round(length / spacing)) + 1
 
 
 def _finite(v: float, name: str) -> float:

@@ -20,8 +20,6 @@ TEXT_SUFFIXES = {".csv", ".txt", ".dat", ".xy", ".xyz", ".tsv"}
 # $INSUNITS codes (DXF reference) for the units a profile drawing uses.
 _INSUNITS = {4: "mm", 5: "cm", 6: "m"}
 _INSUNITS_CODE = {v: k for k, v in _INSUNITS.items()}
-_DELIMITED = re.compile(r"\s*[,;\t]\s*")
-_WHITESPACE = re.compile(r"\s+")
 _HEADER_UNIT = re.compile(r"^[xy]\s*[_\[(]\s*(mm|cm|m)\s*[\])]?$", re.IGNORECASE)
 
 
@@ -49,6 +47,13 @@ def read_text(path: str | Path, unit: str | None = None) -> Profile:
 
     Blank lines and lines starting with ``#`` are skipped. The first remaining line may be a
     header; if it names columns ``x`` and ``y`` those are used, else the first two columns.
+
+    The column separator is the first data line's: ``;`` if it has one, else a tab, else a
+    comma, else spaces; every data line must use it. With ``;``, tabs or spaces a comma inside a
+    number is a decimal comma (``1,5;0,2`` is x = 1.5, y = 0.2, as spreadsheets in much of
+    Europe write it); with commas between the columns there is none, and a line with more
+    columns than the first (``1,5,0,2`` beside ``0,0``) is refused as one written with decimal
+    commas. docs/profiles.md lists the formats.
     """
     path = Path(path)
     text = _read_text_file(path)
@@ -57,36 +62,97 @@ def read_text(path: str | Path, unit: str | None = None) -> Profile:
     xs: list[float] = []
     ys: list[float] = []
     rows: list[str] = []
-    seen_data = False
+    first: tuple[str, int, int] | None = None  # separator, its line, column count
+    seen_line = False
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
         if not line or line.startswith("#"):
             continue
-        # Comma, semicolon or tab when the line has one (headers may hold "x (mm)"), else spaces.
-        splitter = _DELIMITED if any(c in line for c in ",;\t") else _WHITESPACE
-        fields = [f for f in splitter.split(line) if f != ""]
         where = f"{path.name} line {lineno}"
-        if not seen_data and not rows and not _numeric(fields[0]):
-            xcol, ycol, header_unit = _header(fields, where)
-            seen_data = True  # only the first non-comment line may be a header
-            continue
-        seen_data = True
+        if not seen_line:
+            seen_line = True  # only the first non-comment line may be a header
+            fields = _split(line, _separator(line))
+            if not _numeric(fields[0]):
+                xcol, ycol, header_unit = _header(fields, where)
+                continue
+        if first is None:
+            sep = _separator(line)
+            fields = _split(line, sep)
+            first = (sep, lineno, len(fields))
+        else:
+            fields = _split(line, _same_separator(line, first, where))
         if len(fields) <= max(xcol, ycol):
             raise ProfileError(
                 f"{where}: expected at least {max(xcol, ycol) + 1} columns "
                 f"(x, y), found {len(fields)}: {line!r}"
             )
-        try:
-            x, y = float(fields[xcol]), float(fields[ycol])
-        except ValueError:
-            raise ProfileError(f"{where}: cannot read {line!r} as two numbers x, y") from None
-        xs.append(x)
-        ys.append(y)
+        if first[0] == "," and len(fields) > first[2]:
+            raise ProfileError(
+                f"{where}: {len(fields)} comma-separated columns where line {first[1]} has "
+                f"{first[2]}: if the numbers have decimal commas, separate the columns with ';'"
+            )
+        comma = first[0] != ","
+        xs.append(_number(fields[xcol], comma, where, line))
+        ys.append(_number(fields[ycol], comma, where, line))
         rows.append(where)
     if not xs:
         raise ProfileError(f"{path.name}: no data rows (expected columns x, y)")
     factor = UNIT_FACTORS[_resolve_unit(unit, header_unit, path.name)]
     return Profile(np.asarray(xs) * factor, np.asarray(ys) * factor, rows=rows)
+
+
+# How a separator is named in messages.
+_SEPARATOR_NAMES = {";": "';'", "\t": "tabs", ",": "','", " ": "spaces"}
+# A number written with a decimal comma, alone between spaces ("1,5 0,25").
+_DECIMAL_COMMA = re.compile(r"^[-+]?\d*,\d+(?:[eE][-+]?\d+)?$")
+
+
+def _separator(line: str) -> str:
+    """The column separator of a line: ';', a tab, ',' or ' ' (runs of spaces), in that order,
+    except that a line of space-separated decimal-comma numbers ("1,5 0,2") is spaces."""
+    if ";" in line:
+        return ";"
+    if "\t" in line:
+        return "\t"
+    if "," in line:
+        words = line.split()
+        if len(words) > 1 and all(_DECIMAL_COMMA.match(w) or _numeric(w) for w in words):
+            return " "
+        return ","
+    return " "
+
+
+def _split(line: str, sep: str) -> list[str]:
+    parts = line.split() if sep == " " else line.split(sep)
+    return [p.strip() for p in parts if p.strip() != ""]
+
+
+def _same_separator(line: str, first: tuple[str, int, int], where: str) -> str:
+    """The file's separator, or a ProfileError naming both when this line uses another."""
+    sep, first_line, _ = first
+    own = _separator(line)
+    # A line of one column has no separator of its own; the column count check reports it.
+    if own != sep and (own != " " or len(line.split()) > 1) and (own, sep) != (",", " "):
+        raise ProfileError(
+            f"{where}: columns separated by {_SEPARATOR_NAMES[own]} where line {first_line} "
+            f"separates them by {_SEPARATOR_NAMES[sep]}; use one separator in the whole file"
+        )
+    return sep
+
+
+def _number(field: str, decimal_comma: bool, where: str, line: str) -> float:
+    text = field
+    if decimal_comma and "," in field:
+        if "." in field or field.count(",") > 1:
+            raise ProfileError(
+                f"{where}: cannot read {field!r} as a number: it has a decimal comma and other "
+                "separators (write numbers without thousands separators)"
+            )
+        text = field.replace(",", ".")
+    try:
+        return float(text)
+    except ValueError:
+        raise ProfileError(f"{where}: cannot read {line!r} as two numbers x, y") from None
 
 
 def write_csv(profile: Profile, path: str | Path, unit: str = "m") -> Path:

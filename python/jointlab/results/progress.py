@@ -3,8 +3,10 @@ displacement, axial strain), the current and peak value of a watched quantity (s
 axial stress), steps per second and time left.
 
 ``update`` is cheap enough to call every cycle: it only looks at the clock and redraws at most
-``refresh_per_second`` times a second. Nothing is drawn when output is not a terminal (a log
-file, a Dask worker, the test suite) or when ``enabled=False``.
+``refresh_per_second`` times a second. Off a terminal (output redirected to a log file, a batch
+job) there is no redrawn bar: the line is printed as plain text at the first update, then every
+:data:`LOG_INTERVAL_SECONDS` and at the end, so a log shows a long run is alive without filling
+up. ``enabled=False`` prints nothing anywhere (``--quiet``, a Dask worker).
 
 ::
 
@@ -23,6 +25,19 @@ from typing import Any
 
 from jointlab.results.files import ResultsError, display_factor
 
+# Off a terminal a progress line (and a set-up stage that repeats) is printed this often:
+# about once a minute, besides the first and the last.
+LOG_INTERVAL_SECONDS = 60.0
+
+
+def _console(enabled: bool | None, console: Any) -> Any:
+    """The console to write to, or None when ``enabled`` is False."""
+    if enabled is False:
+        return None
+    from rich.console import Console
+
+    return console or Console(stderr=True)
+
 
 class Progress:
     """A progress line for one stage of a run."""
@@ -39,6 +54,7 @@ class Progress:
         enabled: bool | None = None,
         refresh_per_second: float = 4.0,
         console: Any = None,
+        log_interval: float = LOG_INTERVAL_SECONDS,
     ):
         if not (math.isfinite(target) and math.isfinite(start)) or target == start:
             raise ResultsError(f"progress {label!r}: target {target} must differ from {start}")
@@ -57,21 +73,29 @@ class Progress:
         self._steps0: int | None = None
         self._live = None
         self._started = False
-        if enabled is None or enabled:
-            from rich.console import Console
+        # Off a terminal: the console plain lines go to, and when the last one went.
+        self._log = None
+        self._log_interval = float(log_interval)
+        self._logged_at: float | None = None
+        self._logged_current: float | None = None
+        console = _console(enabled, console)
+        if console is not None and console.is_terminal:
+            from rich.live import Live
 
-            console = console or Console(stderr=True)
-            # Auto mode follows the terminal; enabled=True still refuses a non-terminal, where
-            # a redrawn line would only fill a log with control codes.
-            if console.is_terminal:
-                from rich.live import Live
-
-                self._live = Live(
-                    "", console=console, auto_refresh=False, transient=False, redirect_stdout=False
-                )
+            self._live = Live(
+                "", console=console, auto_refresh=False, transient=False, redirect_stdout=False
+            )
+        elif console is not None:
+            # A redrawn line would fill a log file with control codes: plain lines instead.
+            self._log = console
 
     @property
     def enabled(self) -> bool:
+        """Whether anything is shown: the redrawn bar on a terminal or plain lines off one."""
+        return self._live is not None or self._log is not None
+
+    @property
+    def on_terminal(self) -> bool:
         return self._live is not None
 
     def __enter__(self) -> Progress:
@@ -98,6 +122,11 @@ class Progress:
             if self._steps0 is None:
                 self._steps0 = int(steps)
             self.steps = int(steps)
+        if self._log is not None:
+            now = time.monotonic()
+            if self._logged_at is None or now - self._logged_at >= self._log_interval:
+                self._write_log(now)
+            return
         if self._live is None:
             return
         now = time.monotonic()
@@ -116,16 +145,21 @@ class Progress:
         f = (self.current - self.start) / (self.target - self.start)
         return min(max(f, 0.0), 1.0)
 
-    def render(self, now: float | None = None) -> str:
-        """The progress line as text (also what tests check)."""
+    def _write_log(self, now: float) -> None:
+        self._logged_at, self._logged_current = now, self.current
+        self._log.out(self.render(now, bar=False), highlight=False)
+
+    def render(self, now: float | None = None, *, bar: bool = True) -> str:
+        """The progress line as text (also what tests check); ``bar=False`` gives the
+        percentage in place of the bar (the plain line of a log file)."""
         now = time.monotonic() if now is None else now
         elapsed = max(now - self._t0, 1e-9)
         frac = self.fraction()
         width = 24
         filled = int(round(frac * width))
-        bar = "#" * filled + "-" * (width - filled)
+        shown = f"[{'#' * filled}{'-' * (width - filled)}]" if bar else f"{frac:.0%}"
         parts = [
-            f"{self.label} [{bar}] {self.current / self._f:.4g}/{self.target / self._f:.4g}"
+            f"{self.label} {shown} {self.current / self._f:.4g}/{self.target / self._f:.4g}"
             + (f" {self.unit}" if self.unit else "")
         ]
         if self.watch:
@@ -142,7 +176,12 @@ class Progress:
         return "  ".join(parts)
 
     def close(self) -> None:
-        """Draw the final state and release the terminal."""
+        """Draw the final state and release the terminal (off one: print the last line, unless
+        it is the one printed already)."""
+        if self._log is not None:
+            if self._logged_at is not None and self._logged_current != self.current:
+                self._write_log(time.monotonic())
+            self._log = None
         if self._live is not None:
             self._draw()
             self._live.stop()
@@ -157,23 +196,26 @@ def _clock(seconds: float) -> str:
 
 
 class StageLog:
-    """One line per stage of a run's set-up (specimen genesis, consolidation), at most one
-    every ``min_interval`` seconds, so a user watching a terminal sees that the minute before the
-    progress bar is being spent on something. Silent where :class:`Progress` is."""
+    """One line per stage of a run's set-up (specimen genesis, consolidation), so a user sees
+    that the minute before the progress bar is being spent on something. On a terminal at most
+    one every ``min_interval`` seconds; off one (a log file) a line whenever the stage changes
+    and, while it repeats, one every ``log_interval`` seconds. Silent with ``enabled=False``."""
 
     def __init__(
-        self, label: str, *, enabled: bool | None = None, min_interval: float = 2.0, console=None
+        self,
+        label: str,
+        *,
+        enabled: bool | None = None,
+        min_interval: float = 2.0,
+        console=None,
+        log_interval: float = LOG_INTERVAL_SECONDS,
     ):
         self.label = label
-        self.min_interval = float(min_interval)
+        self._console = _console(enabled, console)
+        self._terminal = self._console is not None and self._console.is_terminal
+        self.min_interval = float(min_interval if self._terminal else log_interval)
         self._last = -math.inf
-        self._console = None
-        if enabled is None or enabled:
-            from rich.console import Console
-
-            console = console or Console(stderr=True)
-            if console.is_terminal:
-                self._console = console
+        self._stage: str | None = None
 
     @property
     def enabled(self) -> bool:
@@ -185,9 +227,13 @@ class StageLog:
         if self._console is None:
             return
         now = time.monotonic()
-        if now - self._last < self.min_interval and not force:
+        new_stage = not self._terminal and stage != self._stage
+        if now - self._last < self.min_interval and not (force or new_stage):
             return
-        self._last = now
+        self._last, self._stage = now, stage
         steps = (info or {}).get("steps")
-        tail = f", {int(steps):,} steps" if steps is not None else ""
-        self._console.print(f"[dim]{self.label}: {stage}{tail}[/dim]", highlight=False)
+        text = f"{self.label}: {stage}" + (f", {int(steps):,} steps" if steps is not None else "")
+        if self._terminal:
+            self._console.print(f"[dim]{text}[/dim]", highlight=False)
+        else:
+            self._console.out(text, highlight=False)

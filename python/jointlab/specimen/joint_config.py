@@ -176,6 +176,19 @@ class ProfileConfig(FrozenModel):
             raise ValueError("profile: a planar joint steeper than 60 deg does not cross a box")
         return self
 
+    def unit_hint(self) -> str | None:
+        """For a file profile, where its unit comes from and how to change it (for messages
+        about a profile whose size is off by a unit factor); None for a generated one."""
+        if self.kind != "file":
+            return None
+        name = self.path.name
+        if self.unit is not None:
+            return f"{name} is read in {self.unit}, as joint.profile.unit says"
+        return (
+            f"{name} is read in the unit its header names (x_mm, y_mm), else in m: if its "
+            "coordinates are millimetres, set joint.profile.unit = 'mm'"
+        )
+
     def build(self, length: float, base_dir: Path | None = None) -> Profile:
         """The profile, x from 0 over at least ``length`` m (a file is used as it is)."""
         from jointlab.profiles import generate as gen

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from jointlab.profiles import ProfileError
 from jointlab.specimen.config import MaterialConfig, PackingConfig
 from jointlab.specimen.divider import BLOCKS, Divider
 from jointlab.specimen.genesis import Specimen, build_specimen
@@ -107,19 +108,14 @@ def build_jointed_specimen(
     profile path is looked up, normally the config file's folder). Raises JointError, before
     any genesis, for a joint that does not fit the specimen. The same configs give the same
     specimen bit for bit, whatever ``threads`` is."""
-    if packing.shape != "rectangle":
-        raise JointError("joint: only rectangular specimens take a joint across them")
     width, height = packing.size
-    profile = joint.profile.build(width, base_dir)
-    poly = profile_polyline(profile, width, height, level=joint.level)
+    poly, divider = joint_geometry(packing, joint, base_dir)
     index: list[int] = []
 
     def add(world) -> None:
         index.append(add_joint(world, poly, joint.law, law=JOINT_LAW))
 
-    check_max_closure(joint.law, _smallest_radii(packing, joint))
     if joint.method == "shear_box":
-        divider = shear_box_divider(poly, packing, lower=joint.lower, upper=joint.upper)
         # The joint goes in before the test world's first contacts and bonds: every contact
         # across is a smooth joint from the start and install_bonds("rock") finds none across.
         hooks = dict(
@@ -131,7 +127,6 @@ def build_jointed_specimen(
         )
     else:
         # One packing, bonded, then cut: the bonds across go and their contacts become joints.
-        divider = Divider(poly, (packing.r_min, packing.r_max), (packing.r_min, packing.r_max))
         hooks = dict(after_bonds=add)
     spec = build_specimen(packing, material, threads=threads, progress=progress, **hooks)
     j = index[0]
@@ -152,6 +147,28 @@ def build_jointed_specimen(
         for k, name in enumerate(BLOCKS)
     }
     return JointedSpecimen(spec, j, divider.polyline, upper, joint, porosity, joint_bonds)
+
+
+def joint_geometry(
+    packing: PackingConfig, joint: JointConfig, base_dir: Path | None = None
+) -> tuple[np.ndarray, Divider]:
+    """The joint's polyline across the specimen and the divider of its two blocks, with every
+    check a joint gets before genesis (it fits the specimen, its closure limit, its blocks);
+    cheap, so a command runs it before it makes a run folder. Raises JointError."""
+    if packing.shape != "rectangle":
+        raise JointError("joint: only rectangular specimens take a joint across them")
+    width, height = packing.size
+    try:
+        profile = joint.profile.build(width, base_dir)
+    except ProfileError as e:
+        raise JointError(f"joint.profile: {e}") from None
+    poly = profile_polyline(
+        profile, width, height, level=joint.level, source=joint.profile.unit_hint()
+    )
+    check_max_closure(joint.law, _smallest_radii(packing, joint))
+    if joint.method == "shear_box":
+        return poly, shear_box_divider(poly, packing, lower=joint.lower, upper=joint.upper)
+    return poly, Divider(poly, (packing.r_min, packing.r_max), (packing.r_min, packing.r_max))
 
 
 def _smallest_radii(packing: PackingConfig, joint: JointConfig) -> dict[str, float]:

@@ -24,6 +24,9 @@ from jointlab.specimen.joint_config import CUT_GEOMETRIC, BlockSizes, SmoothJoin
 
 # Relative slack on the specimen width when a profile is compared with it (round-off of mm).
 WIDTH_SLACK = 1e-9
+# A profile this many times longer (or shorter) than the specimen is wide is probably in
+# another unit than it was read in (mm read as m is a factor 1000).
+UNIT_SUSPECT = 10.0
 # Discs across a block at its thinnest, at least (as PackingConfig asks of the whole specimen).
 MIN_DISCS_ACROSS = 2
 
@@ -34,16 +37,27 @@ class JointError(JointlabError):
 
 
 def profile_polyline(
-    profile: Profile, width: float, height: float, *, level: float | None = None
+    profile: Profile,
+    width: float,
+    height: float,
+    *,
+    level: float | None = None,
+    source: str | None = None,
 ) -> np.ndarray:
     """The profile as a polyline across a width x height rectangle: x from its left edge to
     its right edge (a longer profile is cut at the right edge, so the polyline's ends are the
     joint's ends on the specimen's sides), its mean elevation at `level` (default
-    mid-height). Raises JointError when it is shorter than the specimen or leaves it."""
+    mid-height). Raises JointError when it is shorter than the specimen or leaves it; a
+    profile off by a unit factor (mm read as m) is named by its length, with ``source`` (where
+    its unit came from, for a file) saying what to change."""
+    ratio = profile.length / width
+    unit_hint = ""
+    if source is not None and not 1 / UNIT_SUSPECT <= ratio <= UNIT_SUSPECT:
+        unit_hint = f"; {source}"
     if profile.length < width * (1 - WIDTH_SLACK):
         raise JointError(
             f"joint.profile: the profile is {profile.length * 1e3:.4g} mm long, shorter than the "
-            f"specimen width {width * 1e3:.4g} mm: a joint must cross the specimen"
+            f"specimen width {width * 1e3:.4g} mm: a joint must cross the specimen{unit_hint}"
         )
     level = 0.5 * height if level is None else level
     x = profile.x - profile.x[0]
@@ -51,12 +65,24 @@ def profile_polyline(
     pts = _clip(np.column_stack([x, y]), width)
     lo, hi = pts[:, 1].min(), pts[:, 1].max()
     if lo <= 0 or hi >= height:
+        spans = (
+            f"spans y = {lo * 1e3:.4g} to {hi * 1e3:.4g} mm, outside the specimen (0 to "
+            f"{height * 1e3:.4g} mm)"
+        )
+        if ratio > UNIT_SUSPECT:
+            raise JointError(
+                f"joint.profile: the profile is {_length(profile.length)} long, {ratio:.4g} "
+                f"times the specimen width ({width * 1e3:.4g} mm), and {spans}: is it in mm but "
+                f"read as m?{unit_hint}"
+            )
         raise JointError(
-            f"joint.profile: the profile spans y = {lo * 1e3:.4g} to {hi * 1e3:.4g} mm, "
-            f"outside the specimen (0 to {height * 1e3:.4g} mm): lower its amplitude or move "
-            "joint.level"
+            f"joint.profile: the profile {spans}: lower its amplitude or move joint.level"
         )
     return pts
+
+
+def _length(metres: float) -> str:
+    return f"{metres:.4g} m" if metres >= 1.0 else f"{metres * 1e3:.4g} mm"
 
 
 def place_profile(

@@ -133,6 +133,29 @@ def band_areas(cfg: PackingConfig, band_list: list[Band]) -> np.ndarray:
     return areas * (container_area(cfg) / areas.sum())
 
 
+def disc_count(area: float, porosity: float, r_min: float, r_max: float) -> int:
+    """Discs of radius uniform in [r_min, r_max] that fill ``area`` (m^2) to ``porosity``:
+    round(A (1 - n) / (pi E[r^2])), E[r^2] = (a^2 + ab + b^2) / 3."""
+    mean_area = math.pi * (r_min**2 + r_min * r_max + r_max**2) / 3
+    return int(round(area * (1.0 - porosity) / mean_area))
+
+
+def estimated_discs(
+    cfg: PackingConfig, ranges: dict[str, tuple[float, float, float]] | None = None
+) -> int:
+    """The specimen's disc count before any genesis, from its area, porosity and radius ranges
+    (what :func:`radii_and_groups` will draw, to rounding). ``ranges``: shear box genesis's
+    blocks as {name: (area, r_min, r_max)} in place of the bands."""
+    if ranges is not None:
+        return sum(disc_count(a, cfg.porosity, lo, hi) for a, lo, hi in ranges.values())
+    band_list = bands(cfg)
+    areas = band_areas(cfg, band_list)
+    return sum(
+        disc_count(a, cfg.porosity, b.r_min, b.r_max)
+        for b, a in zip(band_list, areas, strict=True)
+    )
+
+
 def radii_and_groups(
     cfg: PackingConfig,
     rng: np.random.Generator,
@@ -152,8 +175,7 @@ def radii_and_groups(
     solid = 1.0 - cfg.porosity
     radii, groups = [], []
     for g, (b, a) in enumerate(zip(band_list, areas, strict=True)):
-        mean_area = math.pi * (b.r_min**2 + b.r_min * b.r_max + b.r_max**2) / 3
-        n = int(round(a * solid / mean_area))
+        n = disc_count(a, cfg.porosity, b.r_min, b.r_max)
         if n < 1:
             raise JointlabError(
                 f"region {b.name!r} ({b.y_min} to {b.y_max} m) is too thin for one disc of "

@@ -24,6 +24,13 @@ from jointlab.units import Angle, Length, StiffnessPerArea, Stress, Velocity
 SHEAR_BAND_DIAMETERS = 10.0
 # Above this the run is refused unless forced; above 1e-3 it is warned about.
 REFUSED_INERTIAL_NUMBER = 1e-2
+# The largest shear displacement, as a fraction of the specimen width. The box's two halves
+# (lab/shear/box.py) start face to face over the whole width W and slide apart: after a
+# displacement u they overlap over W - u only, while the normal stress (the top servo's force
+# over W) and the shear stress (the reaction over the joint length) stay nominal, per the full
+# joint; each half's leading end then overhangs the other by u with no wall beneath it. Past
+# u = W / 2 the joint in contact is less than half the one the stresses are divided by.
+MAX_SHEAR_FRACTION = 0.5
 
 
 class BoxConfig(StrictModel):
@@ -107,6 +114,14 @@ class ShearConfig(SpecimenTest):
     def _checks(self) -> ShearConfig:
         if self.specimen.shape != "rectangle":
             raise ValueError("specimen.shape: a shear box holds a rectangular specimen")
+        limit = MAX_SHEAR_FRACTION * self.specimen.width
+        if self.shearing.displacement > limit:
+            raise ValueError(
+                f"shearing.displacement = {self.shearing.displacement * 1e3:.4g} mm is more than "
+                f"the box allows: at most {MAX_SHEAR_FRACTION:g} of the specimen width "
+                f"{self.specimen.width * 1e3:.4g} mm, {limit * 1e3:.4g} mm (beyond it the halves "
+                "overlap over less than half the joint; docs/shear.md)"
+            )
         i = self.inertial_number()
         if i > REFUSED_INERTIAL_NUMBER and not self.shearing.force:
             raise ValueError(
