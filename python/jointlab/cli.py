@@ -15,9 +15,17 @@ import typer
 from jointlab import __version__
 from jointlab.errors import JointlabError
 
+HELP = (
+    "A 2D discrete element laboratory for rock joints: direct shear (CNL, CNS), joint closure, "
+    "UCS, Brazilian, direct tension and biaxial tests on bonded-particle specimens, and joint "
+    "profiles.\n\n"
+    "Start with 'jointlab demo'. examples/ holds configs of the published studies "
+    "(docs/references.md); docs/cli.md explains errors, the checks before a run and progress."
+)
+
 app = typer.Typer(
     name="jointlab",
-    help="A 2D discrete element laboratory for rock joints.",
+    help=HELP,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -30,13 +38,13 @@ def _version(value: bool) -> None:
         raise typer.Exit()
 
 
-@app.callback()
+@app.callback(help=HELP)
 def _root(
     version: bool = typer.Option(
         False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
     ),
 ) -> None:
-    """A 2D discrete element laboratory for rock joints."""
+    pass  # --version is eager: it prints and exits before any command
 
 
 def _register() -> None:

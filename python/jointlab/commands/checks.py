@@ -51,7 +51,11 @@ def estimated_discs(cfg) -> int:
 
     packing = cfg.specimen
     joint = getattr(cfg, "joint", None)
-    if joint is None or joint.method != "shear_box" or (joint.upper is None and joint.lower is None):
+    if (
+        joint is None
+        or joint.method != "shear_box"
+        or (joint.upper is None and joint.lower is None)
+    ):
         return from_packing(packing)
     from jointlab.specimen.joints import block_ranges
 

@@ -57,7 +57,8 @@ ABOUT = {
     "ucs": (
         "Uniaxial compression of a bonded-particle specimen between frictionless platens "
         "(after Potyondy & Cundall 2004): UCS, Young's modulus, Poisson's ratio.",
-        "examples/ucs_quick.toml (seconds), examples/gypsum_ucs.toml, examples/mortar34mpa_ucs.toml",
+        "examples/ucs_quick.toml (seconds), examples/gypsum_ucs.toml, "
+        "examples/mortar34mpa_ucs.toml",
     ),
     "brazilian": (
         "Brazilian test (ISRM 1978): a disc specimen split between two flat platens; the "

@@ -19,7 +19,8 @@ from jointlab.units import parse_list, parse_quantity
 
 profile_app = typer.Typer(
     name="profile",
-    help="Generate joint profiles, estimate their roughness (JRC, Z2) and plot them.",
+    help="Generate joint profiles, estimate their roughness (JRC, Z2) and plot them "
+    "(docs/profiles.md).",
     no_args_is_help=True,
 )
 
@@ -58,7 +59,10 @@ def generate(
     level: bool = typer.Option(False, help="PHV: put the end point at zero elevation too."),
     unit: str = typer.Option("m", help="Unit written to the file: m or mm."),
 ) -> None:
-    """Generate a profile and write it to --out."""
+    """Generate a profile (PHV random of a JRC, saw-tooth, irregular saw-tooth or sinusoid) and
+    write it to --out, for a config's joint profile (kind = "file") or a plot.
+
+    Docs: docs/profiles.md, "Generators" and "Files"."""
     from jointlab.profiles import (
         irregular_sawtooth_profile,
         phv_profile,
@@ -124,7 +128,10 @@ def estimate(
     unit: str | None = typer.Option(None, help=_UNIT_HELP),
     layer: str | None = typer.Option(None, help="DXF layer holding the profile."),
 ) -> None:
-    """Estimate roughness: Z2, JRC (Tse & Cruden, Yu & Vayssade, PHV), RMS, max angle."""
+    """Estimate a profile's roughness: Z2, JRC (Tse & Cruden, Yu & Vayssade, PHV), RMS height
+    and the steepest asperity angle.
+
+    Docs: docs/profiles.md (estimators, their sampling intervals, file formats)."""
     from jointlab.profiles import estimate_all, read_profile
 
     est = estimate_all(read_profile(file, unit=unit, layer=layer)).to_dict()
@@ -161,7 +168,7 @@ def plot(
     layer: str | None = typer.Option(None, help="DXF layer holding the profile."),
     equal_aspect: bool = typer.Option(False, help="True scale (default exaggerates y)."),
 ) -> None:
-    """Plot a profile with its roughness estimates in the title."""
+    """Plot a profile with its roughness estimates in the title (docs/profiles.md)."""
     import matplotlib
 
     matplotlib.use("Agg")  # files only, no display: works on clusters and in CI
@@ -217,7 +224,10 @@ def barton(
     phi_r: str | None = typer.Option(None, help="Residual friction angle (deg), weathered."),
     as_json: bool = typer.Option(False, "--json", help="Print a JSON list."),
 ) -> None:
-    """Barton's JRC-JCS peak shear strength at each normal stress (compression positive)."""
+    """Barton's JRC-JCS peak shear strength and peak dilation angle at each normal stress
+    (compression positive), the criterion the shear runs are compared with.
+
+    Docs: docs/theory.md, "Barton"."""
     from jointlab.theory import barton_peak_shear_strength, peak_dilation_angle_deg
 
     jcs_pa = parse_quantity(jcs, "stress")

@@ -37,7 +37,9 @@ def schema(
         Path | None, typer.Option("--out", help="file to write (default: standard output)")
     ] = None,
 ) -> None:
-    """Print the JSON schema of TEST's config file: every field, its unit and its default."""
+    """Print the JSON schema of TEST's config file: every field, its unit and its default.
+
+    For editors that complete and check TOML configs (README.md, "Command line")."""
     text = json.dumps(config_schema(test), indent=2, ensure_ascii=False) + "\n"
     if out is None:
         typer.echo(text, nl=False)

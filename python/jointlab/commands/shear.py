@@ -57,13 +57,7 @@ def shear(
     force: Annotated[bool, typer.Option(help=FORCE_HELP)] = False,
     quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ) -> None:
-    """Direct shear of a jointed specimen in a shear box, under constant normal load (CNL) or
-    constant normal stiffness (CNS, with normal.k_cns): shear stress, dilation and cracks
-    against shear displacement, beside Barton's JRC-JCS and Patton's strengths.
-
-    Examples: examples/*_shear.toml (each names the study it reproduces and its full size);
-    jointlab demo runs a small one. Docs: docs/shear.md; the run folder: docs/results.md.
-    """
+    """Run a direct shear test, or one per value of --normal-stress / --k-cns (SHEAR_HELP)."""
     from jointlab.config import load_config
     from jointlab.lab.shear.config import ShearConfig
 
@@ -112,8 +106,7 @@ def resume(
     folder: Annotated[Path, typer.Argument(help="run folder of a killed shear run")],
     quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ) -> None:
-    """Continue a killed or interrupted shear run from its last checkpoint, to the history an
-    uninterrupted run writes (docs/shear.md, "Checkpoints and resume")."""
+    """Continue a killed shear run (RESUME_HELP)."""
     from jointlab.lab.shear.run import resume_shear
 
     _print(resume_shear(folder, progress=False if quiet else None), folder)
@@ -124,14 +117,7 @@ def demo(
     overwrite: Annotated[bool, typer.Option(help="replace an existing run folder")] = True,
     quiet: Annotated[bool, typer.Option(help="no progress lines")] = False,
 ) -> None:
-    """The built-in demo: a direct shear test of a JRC 16.8 gypsum joint under CNL at 1 MPa.
-
-    After "Exploring micromechanical behaviors of soft rock joints through physical and DEM
-    modeling" (docs/references.md) at reduced size: a 40 x 28 mm box of about 4,200 discs, a
-    PHV profile of JRC 16.8, 1.5 mm of shear in about 300,000 time steps on 2 engine
-    threads; compared with Barton's JRC-JCS peak (JCS 4.42 MPa, phi_b 37.5 deg). Its config is
-    python/jointlab/data/demo_shear.toml; examples/gypsum_jrc16.8_shear.toml is the full set-up.
-    """
+    """Run the built-in demo (DEMO_HELP)."""
     from jointlab.config import load_config
     from jointlab.lab.shear.config import ShearConfig
     from jointlab.lab.shear.run import run_shear
@@ -143,7 +129,31 @@ def demo(
     _print(summary, out)
 
 
+# The commands' --help texts: what each does in a sentence, then where its examples and docs are.
+SHEAR_HELP = (
+    "Direct shear of a jointed specimen in a shear box, under constant normal load (CNL) or "
+    "constant normal stiffness (CNS, with normal.k_cns): shear stress, dilation and cracks "
+    "against shear displacement, beside Barton's JRC-JCS and Patton's strengths.\n\n"
+    "Examples: examples/*_shear.toml, each naming the study it reproduces and its full size; "
+    "'jointlab demo' runs a small one. Docs: docs/shear.md; the run folder: docs/results.md; "
+    "errors and progress: docs/cli.md."
+)
+RESUME_HELP = (
+    "Continue a killed or interrupted shear run from its last checkpoint, to the history an "
+    "uninterrupted run writes.\n\nDocs: docs/shear.md, 'Checkpoints and resume'."
+)
+DEMO_HELP = (
+    "The built-in demo: a direct shear test of a JRC 16.8 gypsum joint under CNL at 1 MPa.\n\n"
+    "After 'Exploring micromechanical behaviors of soft rock joints through physical and DEM "
+    "modeling' (docs/references.md), at reduced size: a 40 x 28 mm box of about 4,200 discs "
+    "with a PHV profile of JRC 16.8, sheared by 1.5 mm in about 300,000 time steps on 2 engine "
+    "threads, and compared with Barton's JRC-JCS peak (JCS 4.42 MPa, phi_b 37.5 deg). Its "
+    "config is python/jointlab/data/demo_shear.toml; examples/gypsum_jrc16.8_shear.toml is the "
+    "full set-up. Docs: docs/shear.md."
+)
+
+
 def register(app: typer.Typer) -> None:
-    app.command("shear")(shear)
-    app.command("resume")(resume)
-    app.command("demo")(demo)
+    app.command("shear", help=SHEAR_HELP)(shear)
+    app.command("resume", help=RESUME_HELP)(resume)
+    app.command("demo", help=DEMO_HELP)(demo)

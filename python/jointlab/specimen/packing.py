@@ -151,8 +151,7 @@ def estimated_discs(
     band_list = bands(cfg)
     areas = band_areas(cfg, band_list)
     return sum(
-        disc_count(a, cfg.porosity, b.r_min, b.r_max)
-        for b, a in zip(band_list, areas, strict=True)
+        disc_count(a, cfg.porosity, b.r_min, b.r_max) for b, a in zip(band_list, areas, strict=True)
     )
 
 
