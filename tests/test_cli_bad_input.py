@@ -481,3 +481,21 @@ SUMMARY = {
     "normal_stress_pa": 1e6,
     "boundary_condition": "CNL",
 }
+
+
+def test_full_disk_after_a_checkpoint_says_to_resume(cli, tmp_path, monkeypatch):
+    # The disk fills in the shearing stage: the folder and its checkpoint stay, and the
+    # message says how to go on.
+    from jointlab.lab.shear import run as shear_run
+
+    def fills_up(cfg, out, **kwargs):
+        (Path(out) / "checkpoint").mkdir(parents=True)
+        (Path(out) / "config.toml").write_text("")
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(shear_run, "run_shear", fills_up)
+    (tmp_path / "shear.toml").write_text(OK_SHEAR["shear.toml"])
+    out = tmp_path / "run"
+    code, _, err = cli(["shear", str(tmp_path / "shear.toml"), "--out", str(out)])
+    _check(code, err, f"last checkpoint is kept: free some space, then jointlab resume {out}")
+    assert (out / "checkpoint").is_dir()

@@ -11,13 +11,13 @@ fix, needs no ``--overwrite``.
 
 from __future__ import annotations
 
+import errno
 import shutil
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
 import typer
-from pydantic import ValidationError
 
 from jointlab.errors import JointlabError
 
@@ -34,6 +34,8 @@ def with_threads(cfg, threads: int | None):
     """The config with ``--threads`` in place of its own, checked as the config's field is."""
     if threads is None:
         return cfg
+    from pydantic import ValidationError
+
     out = cfg.model_copy()
     try:
         # Validates the one field (ge=1, le=256) and the model's own checks, as loading does.
@@ -120,7 +122,16 @@ def no_partial_folder(out: Path) -> Iterator[None]:
             e.filename = str(out)
         if not existed and out.is_dir() and _holds_no_result(out):
             shutil.rmtree(out, ignore_errors=True)
+        if _full(e) and (out / "checkpoint").is_dir():  # results.store.CHECKPOINT_DIR
+            raise JointlabError(
+                f"cannot write {e.filename}: {e.strerror}; the run's last checkpoint is kept: "
+                f"free some space, then jointlab resume {out}"
+            ) from e
         raise
+
+
+def _full(e: BaseException) -> bool:
+    return isinstance(e, OSError) and e.errno in (errno.ENOSPC, errno.EDQUOT)
 
 
 def _holds_no_result(folder: Path) -> bool:

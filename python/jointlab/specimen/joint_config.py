@@ -184,8 +184,9 @@ class ProfileConfig(FrozenModel):
         name = self.path.name
         if self.unit is not None:
             return f"{name} is read in {self.unit}, as joint.profile.unit says"
+        header = "$INSUNITS" if self.path.suffix.lower() == ".dxf" else "x_mm, y_mm"
         return (
-            f"{name} is read in the unit its header names (x_mm, y_mm), else in m: if its "
+            f"{name} is read in the unit its header names ({header}), else in m: if its "
             "coordinates are millimetres, set joint.profile.unit = 'mm'"
         )
 
