@@ -301,6 +301,16 @@ CASES = {
     "sweep_stress_zero": (OK_SHEAR, [*SHEAR_RUN, "--normal-stress", "1,0MPa"], "--normal-stress"),
     "sweep_stress_not_a_number": (OK_SHEAR, [*SHEAR_RUN, "--normal-stress", "1,x"], "stress"),
     "sweep_k_cns_negative": (OK_SHEAR, [*SHEAR_RUN, "--k-cns", "-1GPa/m"], "--k-cns"),
+    "sweep_workers_zero": (
+        OK_SHEAR,
+        [*SHEAR_RUN, "--normal-stress", "1,2MPa", "--workers", "0"],
+        "--workers",
+    ),
+    "sweep_threads_negative": (
+        OK_SHEAR,
+        [*SHEAR_RUN, "--normal-stress", "1,2MPa", "--threads", "-2"],
+        "--threads",
+    ),
     "out_below_a_file": (
         OK_SHEAR | {"afile": "x"},
         ["shear", "{dir}/shear.toml", "--out", "{dir}/afile/run"],
@@ -499,3 +509,16 @@ def test_full_disk_after_a_checkpoint_says_to_resume(cli, tmp_path, monkeypatch)
     code, _, err = cli(["shear", str(tmp_path / "shear.toml"), "--out", str(out)])
     _check(code, err, f"last checkpoint is kept: free some space, then jointlab resume {out}")
     assert (out / "checkpoint").is_dir()
+
+
+def test_a_near_vertical_segment_in_a_profile_file_is_warned_about(tmp_path):
+    # 0.1 mm of rise over 0.01 mm of run: 84 deg, a digitising slip in a profile of 1 deg.
+    from jointlab.lab.shear.config import ShearConfig
+    from jointlab.specimen.jointed import joint_geometry
+
+    (tmp_path / "p.csv").write_text("x_mm,y_mm\n0,0\n10,0.1\n10.01,0.2\n30,0\n")
+    cfg = ShearConfig.model_validate(
+        edit(SHEAR, "joint.profile", {"kind": "file", "path": "p.csv"})
+    )
+    with pytest.warns(UserWarning, match=r"p.csv has a segment at 84.3 deg \(x = 10 mm\)"):
+        joint_geometry(cfg.specimen, cfg.joint, tmp_path)

@@ -81,6 +81,8 @@ def shear(
     ks = parse_list(k_cns, "stiffness_per_area") if k_cns else None
     if ks is not None and min(ks) < 0:
         raise JointlabError(f"--k-cns: every value must be >= 0, got {k_cns}")
+    if workers is not None and workers < 1:
+        raise JointlabError(f"--workers: at least one, got {workers}")
     summary = run_envelope(
         cfg,
         out,

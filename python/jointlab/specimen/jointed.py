@@ -8,12 +8,14 @@ its own radius range; the improved shear box genesis study). docs/specimen.md co
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from jointlab.profiles import ProfileError
+from jointlab.profiles import Profile, ProfileError
+from jointlab.profiles.generate import STEEP_ASPERITY_DEG
 from jointlab.specimen.config import MaterialConfig, PackingConfig
 from jointlab.specimen.divider import BLOCKS, Divider
 from jointlab.specimen.genesis import Specimen, build_specimen
@@ -162,6 +164,8 @@ def joint_geometry(
         profile = joint.profile.build(width, base_dir)
     except ProfileError as e:
         raise JointError(f"joint.profile: {e}") from None
+    if joint.profile.kind == "file":
+        _warn_if_steep(profile, joint.profile.path.name)
     poly = profile_polyline(
         profile, width, height, level=joint.level, source=joint.profile.unit_hint()
     )
@@ -169,6 +173,20 @@ def joint_geometry(
     if joint.method == "shear_box":
         return poly, shear_box_divider(poly, packing, lower=joint.lower, upper=joint.upper)
     return poly, Divider(poly, (packing.r_min, packing.r_max), (packing.r_min, packing.r_max))
+
+
+def _warn_if_steep(profile: Profile, name: str) -> None:
+    # A digitised profile with a near-vertical segment is most often a digitising slip (a
+    # point entered twice with different heights); the generators warn about their own teeth.
+    angles = np.abs(profile.segment_angles_deg)
+    k = int(np.argmax(angles))
+    if angles[k] > STEEP_ASPERITY_DEG:
+        warnings.warn(
+            f"joint.profile: {name} has a segment at {angles[k]:.3g} deg (x = "
+            f"{profile.x[k] * 1e3:.4g} mm), steeper than {STEEP_ASPERITY_DEG:g} deg: no rock "
+            "joint has such; a digitising error?",
+            stacklevel=3,
+        )
 
 
 def _smallest_radii(packing: PackingConfig, joint: JointConfig) -> dict[str, float]:
