@@ -21,10 +21,11 @@ import typer
 
 from jointlab.errors import JointlabError
 
-# The largest specimen a command builds without --force. Genesis and every later step cost
-# about linearly in the disc count: the demo's ~4,000 discs take a few minutes on two cores,
-# so 200,000 is hours to days, and 5 million more memory than a workstation has for the
-# engine's contact lists. The full-size set-ups the examples/ files name need 30,000 at most.
+# The largest specimen a command builds without --force. A time step costs about linearly in
+# the disc count, ~2.4 million disc-steps a second on one thread (a 120-disc UCS runs ~20,000
+# steps/s), and a test takes a few hundred thousand steps besides its genesis: minutes at the
+# demo's ~4,200 discs, most of a day at 200,000, weeks at millions. The full-size set-ups the
+# examples/ files name need 30,000 at most.
 MAX_DISCS = 200_000
 
 FORCE_HELP = f"build a specimen estimated above {MAX_DISCS:,} discs (refused without it)"
