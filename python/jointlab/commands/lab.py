@@ -68,14 +68,14 @@ ABOUT = {
     "tension": (
         "Direct tension: a rectangular specimen gripped at both ends and pulled apart; the "
         "tensile strength.",
-        "none of its own; a UCS example's [specimen] and [material] serve (docs/lab.md, "
-        "'Direct tension')",
+        "none of its own; the specimen and material tables of a UCS example such as "
+        "examples/ucs_quick.toml serve (docs/lab.md, 'Direct tension')",
     ),
     "biaxial": (
         "Biaxial compression of one specimen at each confining stress; the peaks and their "
         "Mohr-Coulomb cohesion and friction angle.",
-        "none of its own; a UCS example's [specimen] and [material] with "
-        "confining_stresses (docs/lab.md, 'Biaxial')",
+        "none of its own; the specimen and material tables of a UCS example such as "
+        "examples/ucs_quick.toml, with confining_stresses (docs/lab.md, 'Biaxial')",
     ),
     "closure": (
         "Normal closure of a jointed specimen loaded and unloaded between platens (the improved "
