@@ -280,7 +280,7 @@ CASES = {
     "profile_file_m_read_as_mm": (
         profile_shear({"kind": "file", "path": "p.csv", "unit": "mm"}, M_PROFILE),
         SHEAR_RUN,
-        "read in mm",
+        "is it in m but read as mm?; p.csv is read in mm",
     ),
     "profile_file_mixed_separators": (
         profile_shear({"kind": "file", "path": "p.csv", "unit": "mm"}, "0;0\n10,5;0,2\n30,0\n"),

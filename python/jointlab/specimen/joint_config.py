@@ -177,8 +177,8 @@ class ProfileConfig(FrozenModel):
         return self
 
     def unit_hint(self) -> str | None:
-        """For a file profile, where its unit comes from and how to change it (for messages
-        about a profile whose size is off by a unit factor); None for a generated one."""
+        """For a file profile, which unit it is read in and what sets it (for messages about
+        a profile whose size is off by a unit factor); None for a generated one."""
         if self.kind != "file":
             return None
         name = self.path.name
@@ -186,8 +186,8 @@ class ProfileConfig(FrozenModel):
             return f"{name} is read in {self.unit}, as joint.profile.unit says"
         header = "$INSUNITS" if self.path.suffix.lower() == ".dxf" else "x_mm, y_mm"
         return (
-            f"{name} is read in the unit its header names ({header}), else in m: if its "
-            "coordinates are millimetres, set joint.profile.unit = 'mm'"
+            f"{name} is read in the unit its header names ({header}), else in m; "
+            "joint.profile.unit = 'mm' or 'm' sets it"
         )
 
     def build(self, length: float, base_dir: Path | None = None) -> Profile:

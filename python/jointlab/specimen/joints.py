@@ -51,13 +51,12 @@ def profile_polyline(
     profile off by a unit factor (mm read as m) is named by its length, with ``source`` (where
     its unit came from, for a file) saying what to change."""
     ratio = profile.length / width
-    unit_hint = ""
-    if source is not None and not 1 / UNIT_SUSPECT <= ratio <= UNIT_SUSPECT:
-        unit_hint = f"; {source}"
+    unit_hint = f"; {source}" if source is not None else ""
     if profile.length < width * (1 - WIDTH_SLACK):
+        question = f" (is it in m but read as mm?{unit_hint})" if ratio < 1 / UNIT_SUSPECT else ""
         raise JointError(
             f"joint.profile: the profile is {profile.length * 1e3:.4g} mm long, shorter than the "
-            f"specimen width {width * 1e3:.4g} mm: a joint must cross the specimen{unit_hint}"
+            f"specimen width {width * 1e3:.4g} mm: a joint must cross the specimen{question}"
         )
     level = 0.5 * height if level is None else level
     x = profile.x - profile.x[0]
