@@ -295,6 +295,7 @@ CASES = {
     # --- command line options and files --------------------------------------------------
     "config_missing": ({}, SHEAR_RUN, "not found"),
     "config_not_toml": ({"shear.toml": "[specimen\nwidth = 1"}, SHEAR_RUN, "not valid TOML"),
+    "config_not_utf8": ({"shear.toml": b"threads = 1\n\xff\xfe"}, SHEAR_RUN, "not valid TOML"),
     "threads_negative": (OK_SHEAR, [*SHEAR_RUN, "--threads", "-1"], "--threads"),
     "threads_zero": (OK_SHEAR, [*SHEAR_RUN, "--threads", "0"], "--threads"),
     "threads_too_many": (OK_SHEAR, [*SHEAR_RUN, "--threads", "300"], "--threads"),

@@ -48,6 +48,12 @@ def read_toml(path: str | Path) -> dict:
             return tomllib.load(f)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{path}: not valid TOML: {e}") from None
+    except UnicodeDecodeError as e:  # TOML is UTF-8; an editor saved it in another encoding
+        raise ConfigError(
+            f"{path}: not valid TOML: byte {e.start} is not UTF-8 (save the file as UTF-8)"
+        ) from None
+    except OSError as e:  # a config the user may not read, a folder named like a file
+        raise ConfigError(f"cannot read config file {path}: {e.strerror}") from None
 
 
 def validate(data: dict, model: type[M], source: str = "config") -> M:
