@@ -246,6 +246,12 @@ CASES = {
     ),
     "theory_jrc_above_20": (shear_with("theory.jrc", 25), SHEAR_RUN, "theory.jrc"),
     "box_moving_middle": (shear_with("box.moving", "middle"), SHEAR_RUN, "box.moving"),
+    "box_gap_wider_than_the_blocks": (shear_with("box.gap", "20 mm"), SHEAR_RUN, "box.gap"),
+    "circle_wider_than_the_specimen": (
+        shear_with("shearing.circle_radius", "50 mm"),
+        SHEAR_RUN,
+        "shearing.circle_radius",
+    ),
     # --- shear config: the joint's profile -----------------------------------------------
     "profile_tooth_90_deg": (
         shear_with("joint.profile", {"kind": "sawtooth", "angle": 90, "base": "5 mm"}),

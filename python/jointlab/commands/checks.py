@@ -91,14 +91,19 @@ def check_size(cfg, force: bool) -> int:
 
 
 def preflight(cfg, *, force: bool, base_dir: Path | None) -> None:
-    """Every check a run can make before genesis: the disc count, and the joint's profile
-    read and placed in the specimen (a JointError when it does not fit)."""
+    """Every check a run can make before genesis: the disc count, the joint's profile read and
+    placed in the specimen (a JointError when it does not fit), a shear box's gap."""
     check_size(cfg, force)
     joint = getattr(cfg, "joint", None)
     if joint is not None:
         from jointlab.specimen.jointed import joint_geometry
 
-        joint_geometry(cfg.specimen, joint, base_dir)
+        poly, _ = joint_geometry(cfg.specimen, joint, base_dir)
+        box = getattr(cfg, "box", None)
+        if box is not None and box.gap is not None:  # the default is a disc diameter
+            from jointlab.lab.shear.box import check_gap
+
+            check_gap(poly, cfg.specimen.height, box.gap)
 
 
 # What a run folder holds before the run has produced anything: a folder with only these

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jointlab.errors import JointlabError
 from jointlab.specimen.jointed import JointedSpecimen
 
 # The upper lateral walls reach this fraction of the specimen height above its top: far more
@@ -114,6 +115,21 @@ class ShearBox:
         return float(np.arctan2(d[self.tops[1], 1] - d[self.tops[0], 1], self.width / 2))
 
 
+def check_gap(polyline: np.ndarray, height: float, gap: float) -> None:
+    """The gap between the halves must leave both halves a lateral wall at both ends of the
+    joint: half the gap below the joint's end elevations and half above. A wider gap leaves a
+    block with no wall to push it, and the box shears nothing (a 20 mm gap in a 12 mm specimen
+    ran to a peak of 2e-15 MPa). Raises JointlabError naming box.gap."""
+    ends = (float(polyline[0, 1]), float(polyline[-1, 1]))
+    room = min(min(ends), height - max(ends))
+    if not 0.5 * gap < room:
+        raise JointlabError(
+            f"box.gap = {gap * 1e3:.4g} mm leaves a half of the box without a lateral wall: "
+            f"the joint ends {room * 1e3:.4g} mm from the specimen's top or bottom, so the gap "
+            f"must be below {2 * room * 1e3:.4g} mm (a few grain sizes is usual)"
+        )
+
+
 def build_shear_box(
     js: JointedSpecimen,
     *,
@@ -132,6 +148,7 @@ def build_shear_box(
     width, height = spec.width, spec.height
     poly = js.polyline
     y_left, y_right = float(poly[0, 1]), float(poly[-1, 1])
+    check_gap(poly, height, gap)
     top_y = height + LATERAL_MARGIN * height
     walls = spec.walls
     # Keep the bottom; the top and the sides are re-made (indices shift on removal).

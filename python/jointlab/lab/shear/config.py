@@ -122,6 +122,13 @@ class ShearConfig(SpecimenTest):
                 f"{self.specimen.width * 1e3:.4g} mm, {limit * 1e3:.4g} mm (beyond it the halves "
                 "overlap over less than half the joint; docs/shear.md)"
             )
+        r, w, h = self.shearing.circle_radius, self.specimen.width, self.specimen.height
+        if r is not None and self.shearing.circles and 2 * r > min(w, h):
+            raise ValueError(
+                f"shearing.circle_radius = {r * 1e3:.4g} mm: a measurement circle must fit in "
+                f"the {w * 1e3:.4g} x {h * 1e3:.4g} mm specimen (radius at most "
+                f"{min(w, h) * 500:.4g} mm)"
+            )
         i = self.inertial_number()
         if i > REFUSED_INERTIAL_NUMBER and not self.shearing.force:
             raise ValueError(
