@@ -86,6 +86,7 @@ CASES = {
     "generate_jrc_not_a_number": ({}, [*GENERATE, "--jrc", "rough"], "--jrc"),
     "generate_jrc_infinite": ({}, [*GENERATE, "--jrc", "inf"], "finite"),
     "generate_tooth_90_deg": ({}, [*GENERATE, "--sawtooth", "90"], "[0, 90)"),
+    "generate_seed_negative": ({}, [*GENERATE, "--jrc", "10", "--seed", "-1"], "seed"),
     "generate_two_kinds": ({}, [*GENERATE, "--sawtooth", "20", "--jrc", "5"], "exactly one"),
     "generate_no_kind": ({}, GENERATE, "exactly one"),
     "generate_bad_angle_list": ({}, [*GENERATE, "--angles", "10,abc,30"], "angle"),
@@ -202,6 +203,12 @@ CASES = {
         },
         SHEAR_RUN,
         f"above the limit of {MAX_DISCS:,}",
+    ),
+    "specimen_seed_negative": (shear_with("specimen.seed", -3), SHEAR_RUN, "specimen.seed"),
+    "profile_seed_negative": (
+        shear_with("joint.profile", {"kind": "jrc", "jrc": 10, "seed": -1}),
+        SHEAR_RUN,
+        "joint.profile.seed",
     ),
     "threads_zero_in_config": (shear_with("threads", 0), SHEAR_RUN, "threads"),
     # --- shear config: normal, shearing, theory, box -------------------------------------

@@ -79,6 +79,8 @@ def phv_profile(
         raise ProfileError(f"length {length} m at spacing {spacing} m gives fewer than 3 points")
     if rng is not None and seed is not None:
         raise ProfileError("give either seed or rng, not both")
+    if seed is not None and seed < 0:
+        raise ProfileError(f"seed must be a non-negative integer, got {seed}")
     gen = rng if rng is not None else np.random.default_rng(seed)
     sigma = phv_sigma(jrc) * math.sqrt(spacing / PHV_SPACING_M)
     steps = gen.normal(0.0, sigma, size=n - 1)

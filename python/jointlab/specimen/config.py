@@ -63,7 +63,7 @@ class PackingConfig(FrozenModel):
     porosity: float = Field(default=0.16, gt=0.0, lt=1.0)
     porosity_tolerance: float = Field(default=0.005, gt=0.0, lt=0.1)
     density: Density = Field(default=2650.0, gt=0)
-    seed: int = 0
+    seed: int = Field(default=0, ge=0)  # numpy's generators take non-negative seeds
     floating_min_contacts: int = Field(default=3, ge=1, le=6)
     floating_max_fraction: float = Field(default=0.001, ge=0.0, lt=1.0)
     # Stress installations and floater eliminations alternate at most this many times (each

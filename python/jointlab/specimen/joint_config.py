@@ -153,7 +153,7 @@ class ProfileConfig(FrozenModel):
     base: Length | None = Field(default=None, gt=0)
     count: int | None = Field(default=None, ge=1)
     jrc: float | None = Field(default=None, ge=0, le=20)
-    seed: int = 0
+    seed: int = Field(default=0, ge=0)
     amplitude: Length | None = Field(default=None, gt=0)
     wavelength: Length | None = Field(default=None, gt=0)
     path: Path | None = None
