@@ -251,6 +251,11 @@ CASES = {
         SHEAR_RUN,
         "checkpoint_seconds",
     ),
+    "snapshot_beyond_the_end": (
+        shear_with("shearing.snapshots_at", ["0.3 mm", "2 mm"]),
+        SHEAR_RUN,
+        "shearing.snapshots_at: 2 mm",
+    ),
     "theory_jrc_above_20": (shear_with("theory.jrc", 25), SHEAR_RUN, "theory.jrc"),
     "box_moving_middle": (shear_with("box.moving", "middle"), SHEAR_RUN, "box.moving"),
     "box_gap_wider_than_the_blocks": (shear_with("box.gap", "20 mm"), SHEAR_RUN, "box.gap"),

@@ -122,6 +122,13 @@ class ShearConfig(SpecimenTest):
                 f"{self.specimen.width * 1e3:.4g} mm, {limit * 1e3:.4g} mm (beyond it the halves "
                 "overlap over less than half the joint; docs/shear.md)"
             )
+        outside = [d for d in self.shearing.snapshots_at if not 0 < d < self.shearing.displacement]
+        if outside:
+            raise ValueError(
+                f"shearing.snapshots_at: {outside[0] * 1e3:.4g} mm is not between 0 and "
+                f"shearing.displacement ({self.shearing.displacement * 1e3:.4g} mm); the peak "
+                "and the end get their snapshots anyway"
+            )
         r, w, h = self.shearing.circle_radius, self.specimen.width, self.specimen.height
         if r is not None and self.shearing.circles and 2 * r > min(w, h):
             raise ValueError(
