@@ -19,9 +19,12 @@ M = TypeVar("M", bound=BaseModel)
 
 
 class StrictModel(BaseModel):
-    """The base of every config model: a key the model does not know is an error."""
+    """The base of every config model: a key the model does not know is an error, and so is a
+    float field given ``inf`` or ``nan`` (TOML writes both; no physical parameter is either, and
+    a non-finite value would run and then vanish from the resolved config.toml, which has no
+    way to write it)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class FrozenModel(StrictModel):
@@ -45,6 +48,12 @@ def read_toml(path: str | Path) -> dict:
             return tomllib.load(f)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{path}: not valid TOML: {e}") from None
+    except UnicodeDecodeError as e:  # TOML is UTF-8; an editor saved it in another encoding
+        raise ConfigError(
+            f"{path}: not valid TOML: byte {e.start} is not UTF-8 (save the file as UTF-8)"
+        ) from None
+    except OSError as e:  # a config the user may not read, a folder named like a file
+        raise ConfigError(f"cannot read config file {path}: {e.strerror}") from None
 
 
 def validate(data: dict, model: type[M], source: str = "config") -> M:
@@ -53,10 +62,11 @@ def validate(data: dict, model: type[M], source: str = "config") -> M:
         return model.model_validate(data)
     except ValidationError as e:
         err = e.errors()[0]
-        loc = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        # A model's own check (no location) names its fields in its message.
+        loc = f"{'.'.join(str(p) for p in err['loc'])}: " if err["loc"] else ""
         more = f" (and {e.error_count() - 1} more)" if e.error_count() > 1 else ""
         msg = err["msg"].removeprefix("Value error, ")
-        raise ConfigError(f"{source}: {loc}: {msg}{more}") from None
+        raise ConfigError(f"{source}: {loc}{msg}{more}") from None
 
 
 def load_config(path: str | Path, model: type[M]) -> M:

@@ -19,7 +19,8 @@ from jointlab.units import parse_list, parse_quantity
 
 profile_app = typer.Typer(
     name="profile",
-    help="Generate joint profiles, estimate their roughness (JRC, Z2) and plot them.",
+    help="Generate joint profiles, estimate their roughness (JRC, Z2) and plot them "
+    "(docs/profiles.md).",
     no_args_is_help=True,
 )
 
@@ -58,13 +59,18 @@ def generate(
     level: bool = typer.Option(False, help="PHV: put the end point at zero elevation too."),
     unit: str = typer.Option("m", help="Unit written to the file: m or mm."),
 ) -> None:
-    """Generate a profile and write it to --out."""
+    """Generate a profile (PHV random of a JRC, saw-tooth, irregular saw-tooth or sinusoid) and
+    write it to --out, for a config's joint profile (kind = "file") or a plot.
+
+    Docs: docs/profiles.md, "Generators" and "Files"."""
     from jointlab.profiles import (
         irregular_sawtooth_profile,
         phv_profile,
         sinusoid_profile,
         write_profile,
     )
+    from jointlab.profiles.generate import tooth_count
+    from jointlab.profiles.profile import ProfileError
 
     chosen = [
         n
@@ -81,33 +87,34 @@ def generate(
             "choose exactly one profile kind: --jrc, --sawtooth, --angles or "
             f"--sine-amplitude (got {', '.join(chosen) or 'none'})"
         )
-    length_m = parse_quantity(length, "length")
+    length_m = _positive(length, "--length")
     seed_i = _number(seed, "--seed", int) if seed is not None else None
-    dx = parse_quantity(spacing, "length") if spacing is not None else None
+    dx = _positive(spacing, "--spacing") if spacing is not None else None
     if jrc is not None:
         prof = phv_profile(
             _number(jrc, "--jrc", float),
             length_m,
             seed=seed_i,
             level=level,
-            **({"spacing": dx} if dx else {}),
+            **({"spacing": dx} if dx is not None else {}),
         )
     elif sine_amplitude is not None:
         prof = sinusoid_profile(
             parse_quantity(sine_amplitude, "length"),
-            parse_quantity(wavelength, "length"),
+            _positive(wavelength, "--wavelength"),
             length_m,
-            **({"spacing": dx} if dx else {}),
+            **({"spacing": dx} if dx is not None else {}),
         )
     else:
-        base_m = parse_quantity(base, "length")
+        base_m = _positive(base, "--base")
         if sawtooth is not None:
             tooth_angles = [math.degrees(parse_quantity(sawtooth, "angle"))]
         else:
             tooth_angles = [math.degrees(a) for a in parse_list(angles, "angle")]
-        count = round(length_m / base_m)
-        if count < 1 or not math.isclose(count * base_m, length_m, rel_tol=1e-6):
-            raise JointlabError(f"--length {length} is not a whole number of --base {base} teeth")
+        try:
+            count = tooth_count(base_m, length_m)
+        except ProfileError as e:
+            raise JointlabError(f"--length {length}, --base {base}: {e}") from None
         seq = [tooth_angles[k % len(tooth_angles)] for k in range(count)]
         prof = irregular_sawtooth_profile(seq, base_m, spacing=dx)
     write_profile(prof, out, unit=unit)
@@ -121,7 +128,10 @@ def estimate(
     unit: str | None = typer.Option(None, help=_UNIT_HELP),
     layer: str | None = typer.Option(None, help="DXF layer holding the profile."),
 ) -> None:
-    """Estimate roughness: Z2, JRC (Tse & Cruden, Yu & Vayssade, PHV), RMS, max angle."""
+    """Estimate a profile's roughness: Z2, JRC (Tse & Cruden, Yu & Vayssade, PHV), RMS height
+    and the steepest asperity angle.
+
+    Docs: docs/profiles.md (estimators, their sampling intervals, file formats)."""
     from jointlab.profiles import estimate_all, read_profile
 
     est = estimate_all(read_profile(file, unit=unit, layer=layer)).to_dict()
@@ -158,7 +168,7 @@ def plot(
     layer: str | None = typer.Option(None, help="DXF layer holding the profile."),
     equal_aspect: bool = typer.Option(False, help="True scale (default exaggerates y)."),
 ) -> None:
-    """Plot a profile with its roughness estimates in the title."""
+    """Plot a profile with its roughness estimates in the title (docs/profiles.md)."""
     import matplotlib
 
     matplotlib.use("Agg")  # files only, no display: works on clusters and in CI
@@ -188,6 +198,14 @@ def plot(
     typer.echo(f"wrote {out}")
 
 
+def _positive(text: str, option: str) -> float:
+    """A length option that must be > 0 (a zero base or spacing has no profile)."""
+    value = parse_quantity(text, "length")
+    if value <= 0:
+        raise JointlabError(f"{option} must be a positive length, got {text!r}")
+    return value
+
+
 def _number(text: str, option: str, kind: type):
     # Parsed here rather than by typer so a bad number is a JointlabError (one line, exit 2)
     # like every other bad value, whatever the installed typer does with its own errors.
@@ -206,7 +224,10 @@ def barton(
     phi_r: str | None = typer.Option(None, help="Residual friction angle (deg), weathered."),
     as_json: bool = typer.Option(False, "--json", help="Print a JSON list."),
 ) -> None:
-    """Barton's JRC-JCS peak shear strength at each normal stress (compression positive)."""
+    """Barton's JRC-JCS peak shear strength and peak dilation angle at each normal stress
+    (compression positive), the criterion the shear runs are compared with.
+
+    Docs: docs/theory.md, "Barton"."""
     from jointlab.theory import barton_peak_shear_strength, peak_dilation_angle_deg
 
     jcs_pa = parse_quantity(jcs, "stress")

@@ -153,7 +153,7 @@ class ProfileConfig(FrozenModel):
     base: Length | None = Field(default=None, gt=0)
     count: int | None = Field(default=None, ge=1)
     jrc: float | None = Field(default=None, ge=0, le=20)
-    seed: int = 0
+    seed: int = Field(default=0, ge=0)
     amplitude: Length | None = Field(default=None, gt=0)
     wavelength: Length | None = Field(default=None, gt=0)
     path: Path | None = None
@@ -175,6 +175,20 @@ class ProfileConfig(FrozenModel):
         if self.kind == "planar" and self.angle is not None and abs(self.angle) >= math.pi / 3:
             raise ValueError("profile: a planar joint steeper than 60 deg does not cross a box")
         return self
+
+    def unit_hint(self) -> str | None:
+        """For a file profile, which unit it is read in and what sets it (for messages about
+        a profile whose size is off by a unit factor); None for a generated one."""
+        if self.kind != "file":
+            return None
+        name = self.path.name
+        if self.unit is not None:
+            return f"{name} is read in {self.unit}, as joint.profile.unit says"
+        header = "$INSUNITS" if self.path.suffix.lower() == ".dxf" else "x_mm, y_mm"
+        return (
+            f"{name} is read in the unit its header names ({header}), else in m; "
+            "joint.profile.unit = 'mm' or 'm' sets it"
+        )
 
     def build(self, length: float, base_dir: Path | None = None) -> Profile:
         """The profile, x from 0 over at least ``length`` m (a file is used as it is)."""
