@@ -116,3 +116,13 @@ def test_an_existing_scheduler_runs_the_variants(tmp_path):
     env = pd.read_csv(tmp_path / "envelope" / "envelope.csv")
     # Planar joint, mu = 0.5: the peaks rise with the normal stress.
     assert env.peak_shear_stress_pa.iloc[1] > env.peak_shear_stress_pa.iloc[0]
+
+
+def test_variants_change_the_stress_and_nothing_else():
+    # Every field but the normal condition is the base config's, bit for bit: angles included
+    # (a plain dump gives bare radians, which would validate again as degrees).
+    cfg = config(theory={"phi_b": 37.5, "jrc": 16.0, "jcs": "8 MPa"})
+    for name, v in variants(cfg, [2e6, 3e6], [None, 1e9]).items():
+        assert v.model_dump(exclude={"normal"}) == cfg.model_dump(exclude={"normal"}), name
+        assert v.material.pb_fa == cfg.material.pb_fa  # 30 deg, in radians
+        assert v.normal.stress in (2e6, 3e6)

@@ -130,8 +130,10 @@ def dilating(size: str, psi: float, *, k_cns: float | None = None) -> LabRun:
 def gypsum(stress: float) -> LabRun:
     """The demo: the soft gypsum joint (JRC 16.8) at ``stress``, as the demo runs it."""
     cfg = load_config(DEMO, ShearConfig)
-    cfg = cfg.model_copy(update={"normal": cfg.normal.model_copy(update={"stress": stress})})
-    cfg = ShearConfig.model_validate(cfg.model_dump())
+    # Validated again from JSON mode, which keeps the angles' unit (a plain dump would not).
+    data = cfg.model_dump(mode="json")
+    data["normal"]["stress"] = stress
+    cfg = ShearConfig.model_validate(data)
     return LabRun(f"gypsum_{stress / 1e6:g}MPa", "shear", cfg, {"stress": stress})
 
 

@@ -41,7 +41,9 @@ def variants(
     for s in ss:
         for k in ks:
             name = f"sn_{s / 1e6:g}MPa" + ("" if k is None else f"_kcns_{k / 1e9:g}GPa_m")
-            data = cfg.model_dump()
+            # JSON mode writes angles with their unit ("0.52 rad"); a plain dump would give bare
+            # radians, which validate again as degrees.
+            data = cfg.model_dump(mode="json")
             data["normal"] |= {"stress": s, "k_cns": k}
             out[name] = ShearConfig.model_validate(data)
     return out
