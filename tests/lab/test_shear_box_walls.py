@@ -53,11 +53,34 @@ def test_a_covered_gap_holds_a_disc_thrown_at_it(boxed):
     assert x < js.specimen.width and box.lost_particles(w) == 0
 
 
+def test_the_lid_holds_a_disc_thrown_up_over_the_top(boxed):
+    js, box, _ = boxed
+    w = js.world
+    # A new, unbonded disc above the top platen, between the upper half's lateral walls,
+    # flying up at 5 m/s.
+    r = js.specimen.r_min
+    i = w.add_particles(np.array([[js.specimen.width / 2, box.top_y - 3 * r]]), np.array([r]))
+    v = np.zeros((len(w), 2))
+    v[i] = (0.0, 5.0)
+    w.set_velocities(v)
+    w.cycle(2000)
+    assert w.positions[i, 1] < box.top_y and box.lost_particles(w) == 0
+
+
+def test_no_disc_of_the_specimen_touches_the_outer_boundary(boxed):
+    js, box, _ = boxed
+    w = js.world
+    w.cycle(10)
+    touched = set(w.contacts(walls=True)["a"].tolist())  # a: the wall of each wall contact
+    assert box.margin > 0 and len(box.outer) == 4
+    assert touched and not set(box.outer) & touched
+
+
 def test_lost_particles_counts_centres_outside_the_box(boxed):
     js, box, _ = boxed
     w = js.world
     pos = w.positions.copy()
-    width, top = js.specimen.width, box.top_y
-    pos[:4] = [(-1e-3, 5e-3), (width + 1e-3, 5e-3), (5e-3, -1e-3), (5e-3, top + 1e-3)]
+    width, top, m = js.specimen.width, box.top_y, box.margin
+    pos[:4] = [(-m - 1e-3, 5e-3), (width + m + 1e-3, 5e-3), (5e-3, -m - 1e-3), (5e-3, top + 1e-3)]
     w.set_positions(pos)
     assert box.lost_particles(w) == 4

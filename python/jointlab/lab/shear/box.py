@@ -17,6 +17,11 @@ Layout (the specimen spans [0, W] x [0, H], the joint crosses it from x = 0 to x
   half rather than into them and adds nothing to the reaction while it does. Without them a
   disc whose bonds break at the gap leaves the box through it (a gap of one largest diameter
   passes every disc);
+- an outer boundary, half a smallest radius outside the box on every side (left and the floor
+  and the lid at the lateral walls' top fixed, right with the moving half), catches what still
+  finds a way out: the moving half leaves openings beside its lateral walls (on the left, above
+  the joint, where it moved away). No disc of the specimen touches it, so it changes nothing
+  unless a disc leaves;
 - the moving half gets the shear velocity along +x on every wall; the other half is fixed. On
   the moving upper half the top wall's servo keeps the horizontal velocity (the servo only sets
   the component along its own direction).
@@ -32,7 +37,7 @@ shear boxes are: the box only pushes, the joint alone resists.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -62,9 +67,13 @@ class ShearBox:
     area: float
     # x displacement of the moving half's first wall when shearing started.
     x0: float = 0.0
-    # Height of the box's lateral walls (m): with x in [0, width + shear displacement], the
-    # region a disc in the box stays in.
+    # The outer boundary (m): the lateral walls' top, and how far outside the box's lines the
+    # outer walls stand; with x in [-margin, width + shear displacement + margin] and y in
+    # [-margin, top_y], the region a disc in the box stays in.
     top_y: float = float("inf")
+    margin: float = 0.0
+    # The outer boundary's walls (also in ``upper`` or ``lower``): left, floor, lid, right.
+    outer: list[int] = field(default_factory=list)
 
     @property
     def moving_walls(self) -> list[int]:
@@ -116,12 +125,14 @@ class ShearBox:
         }
 
     def lost_particles(self, world) -> int:
-        """How many disc centres are outside the box: left of x = 0, right of the leading side
-        (x = width plus the shear displacement), below the bottom or above the lateral walls."""
+        """How many disc centres are outside the box's outer boundary: left of it, right of
+        the leading side's (width plus the shear displacement), below the floor or above the
+        lid at the lateral walls' top."""
         p = world.positions
-        right = self.width + max(self.shear_displacement(world), 0.0)
+        m = self.margin
+        right = self.width + max(self.shear_displacement(world), 0.0) + m
         x, y = p[:, 0], p[:, 1]
-        return int(np.count_nonzero((x < 0) | (x > right) | (y < 0) | (y > self.top_y)))
+        return int(np.count_nonzero((x < -m) | (x > right) | (y < -m) | (y > self.top_y)))
 
     def tilt(self, world) -> float:
         """Rotation of the top (rad, counter-clockwise) from the two halves' heights; 0 when
@@ -182,6 +193,18 @@ def build_shear_box(
     if g > 0:
         covers["fixed"].append(w.add_wall((0.0, y_left + g), (0.0, y_left - g), law))
         covers["moving"].append(w.add_wall((width, y_right - g), (width, y_right + g), law))
+    # The outer boundary; the lid and the floor reach past any shear displacement the config
+    # allows (half the width).
+    m = 0.5 * float(spec.world.radii.min())
+    far = 2 * width + m
+    outer = [
+        w.add_wall((-m, top_y), (-m, -m), law),
+        w.add_wall((-m, -m), (far, -m), law),
+        w.add_wall((far, top_y), (-m, top_y), law),
+        w.add_wall((width + m, -m), (width + m, top_y), law),
+    ]
+    covers["fixed"] += outer[:3]
+    covers["moving"].append(outer[3])
     upper_covers = covers["moving" if moving == "upper" else "fixed"]
     lower_covers = covers["fixed" if moving == "upper" else "moving"]
     if upper_rotation:
@@ -207,6 +230,8 @@ def build_shear_box(
         vmax=servo_vmax,
         area=area,
         top_y=top_y,
+        margin=m,
+        outer=outer,
     )
     box.servos = [box._servo(w, t, None) for t in tops]
     return box
