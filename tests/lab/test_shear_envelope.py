@@ -44,19 +44,24 @@ def test_one_folder_per_normal_stress_and_an_envelope(rough):
 def test_fit_and_barton_are_the_theory_modules(rough):
     out, _, summary = rough
     env = pd.read_csv(out / "envelope" / "envelope.csv")
-    np.testing.assert_allclose(env.normal_stress_pa, STRESSES)
-    fit = fit_mohr_coulomb(env.normal_stress_pa, env.peak_shear_stress_pa)
+    np.testing.assert_allclose(env.normal_stress_set_pa, STRESSES)
+    # The points sit at the normal stress of each peak: CNL, so within the servo's 2% or so.
+    np.testing.assert_allclose(env.normal_stress_at_peak_pa, STRESSES, rtol=0.05)
+    fit = fit_mohr_coulomb(env.normal_stress_at_peak_pa, env.peak_shear_stress_pa)
     assert summary["mohr_coulomb_cohesion_pa"] == pytest.approx(fit.cohesion, rel=1e-12)
     assert summary["mohr_coulomb_friction_angle_deg"] == pytest.approx(
         fit.friction_angle_deg, rel=1e-12
     )
     phi_b = np.degrees(np.arctan(0.5))  # the default basic friction: atan(sj_fric)
-    barton = barton_peak_shear_strength(STRESSES, jrc=16.0, jcs=8e6, phi_b_deg=phi_b)
+    barton = barton_peak_shear_strength(
+        env.normal_stress_at_peak_pa, jrc=16.0, jcs=8e6, phi_b_deg=phi_b
+    )
     np.testing.assert_allclose(summary["barton_peak_shear_stress_pa"], barton, rtol=1e-12)
     # Each run's peak is the envelope's.
     for _, row in env.iterrows():
         s = json.loads((out / row["run"] / "summary.json").read_text())
         assert s["peak_shear_stress_pa"] == pytest.approx(row["peak_shear_stress_pa"], rel=1e-12)
+        assert s["normal_stress_at_peak_pa"] == row["normal_stress_at_peak_pa"]
 
 
 @pytest.mark.validation
@@ -73,7 +78,13 @@ def test_higher_normal_stress_breaks_more_bonds(rough):
 def test_a_failed_run_is_recorded_and_the_others_kept(tmp_path):
     cfg = config(**ROUGH)
     runs = variants(cfg, [1e6, 2e6], None)
-    ok = {"peak_shear_stress_pa": 6e5, "residual_shear_stress_pa": 5e5, "jrc": None}
+    ok = {
+        "peak_shear_stress_pa": 6e5,
+        "normal_stress_at_peak_pa": 1.01e6,
+        "residual_shear_stress_pa": 5e5,
+        "residual_normal_stress_pa": 0.99e6,
+        "jrc": None,
+    }
     results = {
         "sn_1MPa": {"ok": True, "summary": ok},
         "sn_2MPa": {"ok": False, "error": "UnstableError: blew up"},
@@ -85,6 +96,7 @@ def test_a_failed_run_is_recorded_and_the_others_kept(tmp_path):
     assert summary["envelope_normal_stresses_pa"] == [1e6]
     env = pd.read_csv(tmp_path / "env" / "envelope.csv")
     assert list(env.run) == ["sn_1MPa"]
+    assert (env.normal_stress_set_pa[0], env.normal_stress_at_peak_pa[0]) == (1e6, 1.01e6)
     assert "mohr_coulomb_cohesion_pa" not in summary  # one stress: nothing to fit
 
 

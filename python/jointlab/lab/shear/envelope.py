@@ -148,34 +148,36 @@ def write_envelope(folder: Path, cfg, runs: dict, results: dict) -> dict:
         summary |= {"envelope_runs": [], "envelope_normal_stresses_pa": []}
         run.write_summary(summary)
         return summary
-    rows = sorted(
-        (
-            (
-                runs[n].normal.stress,
-                results[n]["summary"]["peak_shear_stress_pa"],
-                results[n]["summary"]["residual_shear_stress_pa"],
-                runs[n].normal.k_cns or 0.0,
-                n,
-            )
-            for n in names
-        ),
+    # Each point at the normal stress the joint carried there (the peak's, the residual's):
+    # under CNS it is not sigma_n0, which is kept beside (the run's order: by sigma_n0).
+    keys = (
+        "peak_shear_stress_pa",
+        "normal_stress_at_peak_pa",
+        "residual_shear_stress_pa",
+        "residual_normal_stress_pa",
     )
-    sn = np.array([r[0] for r in rows])
-    peak = np.array([r[1] for r in rows])
-    res = np.array([r[2] for r in rows])
+    rows = sorted(
+        (runs[n].normal.stress, runs[n].normal.k_cns or 0.0, n)
+        + tuple(results[n]["summary"][k] for k in keys)
+        for n in names
+    )
+    sn0 = np.array([r[0] for r in rows])
+    peak, sn, res, sn_res = (np.array([r[3 + i] for r in rows]) for i in range(4))
     run.write_table(
         "envelope",
         {
-            "normal_stress_pa": sn,
+            "normal_stress_set_pa": sn0,
+            "k_cns_pa_per_m": np.array([r[1] for r in rows]),
+            "normal_stress_at_peak_pa": sn,
             "peak_shear_stress_pa": peak,
+            "residual_normal_stress_pa": sn_res,
             "residual_shear_stress_pa": res,
-            "k_cns_pa_per_m": np.array([r[3] for r in rows]),
-            "run": np.array([r[4] for r in rows]),
+            "run": np.array([r[2] for r in rows]),
         },
     )
     # The envelope's own rows, in its order: how many runs it holds and at which stresses.
-    summary |= {"envelope_runs": [r[4] for r in rows], "envelope_normal_stresses_pa": sn.tolist()}
-    series = {"peak (DEM)": (sn, peak), "residual (DEM)": (sn, res)}
+    summary |= {"envelope_runs": [r[2] for r in rows], "envelope_normal_stresses_pa": sn0.tolist()}
+    series = {"peak (DEM)": (sn, peak), "residual (DEM)": (sn_res, res)}
     if np.ptp(sn) > 0:
         fit = fit_mohr_coulomb(sn, peak)
         summary |= {
