@@ -93,12 +93,16 @@ def planar(size: str, stiffness: str, mu: float, stress: float, method: str) -> 
     return LabRun(name, "shear", cfg, {"mu": mu, "stress": stress})
 
 
+def _normal(stress: float, k_cns: float | None) -> tuple[dict, str]:
+    """The [normal] section (CNL, or CNS with k_cns) and its name in the run's."""
+    if k_cns is None:
+        return {"stress": stress}, "cnl"
+    return {"stress": stress, "k_cns": k_cns}, "cns"
+
+
 def sawtooth(size: str, angle: float, *, k_cns: float | None = None) -> LabRun:
     """A saw-tooth of ``angle`` deg and 10 mm base at 0.3 MPa, soft joint, mu 0.7, cut."""
-    normal: dict = {"stress": 0.3e6}
-    if k_cns is not None:
-        normal["k_cns"] = k_cns
-    mode = "cnl" if k_cns is None else "cns"
+    normal, mode = _normal(0.3e6, k_cns)
     cfg = shear_config(
         size,
         joint={
@@ -114,10 +118,7 @@ def sawtooth(size: str, angle: float, *, k_cns: float | None = None) -> LabRun:
 
 def dilating(size: str, psi: float, *, k_cns: float | None = None) -> LabRun:
     """A planar soft joint of dilation angle ``psi`` deg at 1 MPa, mu 0.7, cut."""
-    normal: dict = {"stress": 1e6}
-    if k_cns is not None:
-        normal["k_cns"] = k_cns
-    mode = "cnl" if k_cns is None else "cns"
+    normal, mode = _normal(1e6, k_cns)
     cfg = shear_config(
         size,
         joint={"method": "cut", "law": {**JOINTS["soft"], "sj_fric": 0.7, "sj_da": psi}},
