@@ -16,6 +16,8 @@ import pytest
 import tomli_w
 
 from jointlab.commands.checks import MAX_DISCS
+from jointlab.lab.shear.config import ShearConfig
+from jointlab.results.fingerprint import config_record, fingerprint
 
 # A small direct shear config (the fast tier's 20 x 12 mm box, ~220 discs) that runs as it is;
 # each case changes one thing.
@@ -382,7 +384,14 @@ CASES = {
         "finished",
     ),
     "resume_unreadable_checkpoint_state": (
-        {"run/config.toml": tomli_w.dumps(SHEAR), "run/checkpoint/state.json": "{half"},
+        # A run folder of this config (its provenance records it) whose checkpoint is torn.
+        {
+            "run/config.toml": tomli_w.dumps(SHEAR),
+            "run/provenance.json": json.dumps(
+                fingerprint(config_record(ShearConfig.model_validate(SHEAR)))
+            ),
+            "run/checkpoint/state.json": "{half",
+        },
         ["resume", "{dir}/run"],
         "checkpoint",
     ),
@@ -507,7 +516,8 @@ def test_force_builds_past_the_disc_limit(cli, tmp_path, monkeypatch):
 SUMMARY = {
     "peak_shear_stress_pa": 1e6,
     "shear_displacement_at_peak_m": 1e-4,
-    "normal_stress_pa": 1e6,
+    "normal_stress_set_pa": 1e6,
+    "normal_stress_at_peak_pa": 1e6,
     "boundary_condition": "CNL",
 }
 

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import tomli_w
 
+import jointlab
+
 # A UCS specimen of ~120 discs, stopped at 0.4% strain: the whole command takes seconds.
 TINY_UCS = {
     "threads": 1,
@@ -32,7 +34,8 @@ TINY_UCS = {
 def test_redirected_output_gets_plain_stage_and_progress_lines(tmp_path):
     config = tmp_path / "ucs.toml"
     config.write_text(tomli_w.dumps(TINY_UCS))
-    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1] / "python"))
+    # The package this test imported (the source tree, or an installed copy), for the child too.
+    env = dict(os.environ, PYTHONPATH=str(Path(jointlab.__file__).resolve().parents[1]))
     env.pop("FORCE_COLOR", None)
     with open(tmp_path / "err.log", "w") as err, open(tmp_path / "out.log", "w") as out:
         proc = subprocess.run(

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+import jointlab.validate.measures as m
+import jointlab.validate.runs as r
 from jointlab.theory import barton_peak_shear_strength
-from jointlab.validate import measures as m
-from jointlab.validate import runs as r
 
 PLANAR_MU = (0.45, 0.7, 0.9)
 PLANAR_STRESS = (0.5e6, 2e6, 7e6)

@@ -15,11 +15,11 @@ from pathlib import Path
 
 import pandas as pd
 
+import jointlab.validate.cases as c
+import jointlab.validate.runs as r
 from jointlab import __version__
 from jointlab.errors import JointlabError
 from jointlab.results.files import atomic_write, to_plain
-from jointlab.validate import cases as c
-from jointlab.validate import runs as r
 from jointlab.validate.report import write_validation_report
 
 MARK = "validate.json"
