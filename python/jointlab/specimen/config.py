@@ -81,6 +81,10 @@ class PackingConfig(FrozenModel):
     # (sigma0 / E < 1e-5, single packings), where growth cannot meet the floater target;
     # "grow_then_seat" where that misses the porosity (small boxes) and everywhere else.
     floater_elimination: Literal["auto", "grow_then_seat", "grow", "seat"] = "auto"
+    # How far past r_max a floater may grow (a factor on the largest radius of its block or
+    # band): the one allowance on the configured radius range. 1.2 was shear box genesis's
+    # cap; a cut specimen's floaters grew without one (the demo's to 1.08 r_max).
+    floater_radius_factor: float = Field(default=1.2, ge=1.0, le=2.0)
     # Stress installation steps: "affine" (the contacts' stiffness as if nothing moved; they
     # undershoot by ~0.3) or "learned" (divided by the response the last step met); "auto":
     # learned where "auto" seats floaters from the start, affine elsewhere.

@@ -135,7 +135,7 @@ def build_specimen(
     Opt-in shear box genesis changes (``[joint] floaters_across_divider`` and
     ``seat_after_release``, docs/specimen.md; off, the specimen is the one made before them):
     ``floaters_across`` (with a divider): the divider's contacts do not count for floaters, a
-    growing floater counts the other block's discs and grows to at most FLOATER_MAX_RANGE times
+    growing floater counts the other block's discs and grows to at most floater_radius_factor times
     its block's r_max; ``seat``: the top wall's servo seats the upper block under the locked-in
     stress once the divider has gone.
 

@@ -41,8 +41,6 @@ JAMMED_STRAIN = 1e-5
 # The rock laws of the blocks, in group order: "rock" for the lower block (and the whole of a
 # specimen of one material), "rock_upper" for an upper block of its own material.
 ROCK_LAWS = ("rock", "rock_upper")
-# Shear box genesis: a floater grows to at most this many times its block's largest radius.
-FLOATER_MAX_RANGE = 1.2
 # Seating after shear box genesis: the top wall's servo moves at most this many mean disc
 # diameters per second (as the shear test's consolidation).
 SEAT_VMAX_DIAMETERS = 50.0
@@ -251,15 +249,18 @@ def _genesis_steer(att: Attempt, gw: World) -> Steer:
     p, opts = att.placed, att.opts
     if opts.divider is None:
         g = Steer(gw, p.area, att.cfg, att.report)
+        # No floater grows past the configured allowance on r_max.
+        g.r_cap = np.full(len(gw), att.cfg.floater_radius_factor * float(att.cfg.r_max))
     else:
         g = Steer(gw, p.area, att.cfg, att.report, p.groups, p.areas)
         if opts.floaters_across:
             g.across = True
             g.temporary = list(range(len(p.segments), len(p.segments) + len(p.temporary)))
             # Floaters along the divider grow towards their own block (its contacts do not
-            # count), some round after round in its corners: no more than 20% past the block's
-            # range.
-            g.r_cap = FLOATER_MAX_RANGE * np.array([b.r_max for b in p.bands])[p.groups]
+            # count), some round after round in its corners: no more than the allowance past
+            # the block's range.
+            r_max = np.array([b.r_max for b in p.bands])[p.groups]
+            g.r_cap = att.cfg.floater_radius_factor * r_max
     g.walls = pk.wall_lines(p.segments)
     return g
 
