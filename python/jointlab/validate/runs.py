@@ -13,14 +13,12 @@ and the stiff sandstone joint of the CNS roughness study (kn 480, ks 55 GPa/m).
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from jointlab.config import load_config
 from jointlab.lab.closure.run import ClosureConfig
 from jointlab.lab.shear.config import ShearConfig
-
-SIZES = ("quick", "full")
 
 BOX = {
     "quick": {"width": "20 mm", "height": "12 mm"},
@@ -61,7 +59,6 @@ class LabRun:
     name: str
     test: str  # "shear" or "closure"
     config: ShearConfig | ClosureConfig
-    labels: dict = field(default_factory=dict, compare=False)
 
 
 def shear_config(size: str, *, joint: dict, normal: dict, displacement: float) -> ShearConfig:
@@ -90,7 +87,7 @@ def planar(size: str, stiffness: str, mu: float, stress: float, method: str) -> 
         normal={"stress": stress},
         displacement=PLANAR_SHEAR[size],
     )
-    return LabRun(name, "shear", cfg, {"mu": mu, "stress": stress})
+    return LabRun(name, "shear", cfg)
 
 
 def _normal(stress: float, k_cns: float | None) -> tuple[dict, str]:
@@ -113,7 +110,7 @@ def sawtooth(size: str, angle: float, *, k_cns: float | None = None) -> LabRun:
         normal=normal,
         displacement=SAWTOOTH_SHEAR[size],
     )
-    return LabRun(f"sawtooth{angle:g}_{mode}", "shear", cfg, {"angle": angle, "mu": 0.7})
+    return LabRun(f"sawtooth{angle:g}_{mode}", "shear", cfg)
 
 
 def dilating(size: str, psi: float, *, k_cns: float | None = None) -> LabRun:
@@ -125,7 +122,7 @@ def dilating(size: str, psi: float, *, k_cns: float | None = None) -> LabRun:
         normal=normal,
         displacement=PLANAR_SHEAR[size],
     )
-    return LabRun(f"dilation{psi:g}_{mode}", "shear", cfg, {"psi": psi})
+    return LabRun(f"dilation{psi:g}_{mode}", "shear", cfg)
 
 
 def gypsum(stress: float) -> LabRun:
@@ -135,7 +132,7 @@ def gypsum(stress: float) -> LabRun:
     data = cfg.model_dump(mode="json")
     data["normal"]["stress"] = stress
     cfg = ShearConfig.model_validate(data)
-    return LabRun(f"gypsum_{stress / 1e6:g}MPa", "shear", cfg, {"stress": stress})
+    return LabRun(f"gypsum_{stress / 1e6:g}MPa", "shear", cfg)
 
 
 def closure(size: str) -> LabRun:
