@@ -162,11 +162,6 @@ CASES = {
         SHEAR_RUN,
         "normal stiffness",
     ),
-    "joint_geometric_cut": (
-        shear_with("joint.law.sj_closure", "geometric"),
-        SHEAR_RUN,
-        "sj_closure",
-    ),
     "joint_method_unknown": (shear_with("joint.method", "scissors"), SHEAR_RUN, "joint.method"),
     # --- shear config: specimen ----------------------------------------------------------
     "specimen_radii_swapped": (shear_with("specimen.r_min", "0.8 mm"), SHEAR_RUN, "swap"),

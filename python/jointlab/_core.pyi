@@ -245,6 +245,13 @@ class World:
         its length (the polyline's arc length); later contacts across it get the same factor.
         Returns the factor (docs/models/smooth_joint.md, "Sections").
         """
+    def set_joint_reference(self, joint: builtins.int) -> None:
+        r"""
+        Take the particles' present positions as joint `joint`'s unloaded surfaces: contacts
+        across it start again from them, unloaded, and in the geometric closure a pair's closure
+        is its discs' approach along the joint normal since then (docs/models/smooth_joint.md,
+        "Reference surfaces").
+        """
     def joint_section_scale(self, joint: builtins.int) -> builtins.float:
         r"""
         The section factor of joint `joint` (1 until normalised).

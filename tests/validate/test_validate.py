@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from jointlab.specimen.joint_config import SmoothJointConfig
 from jointlab.validate import cases, measures, suite
 from jointlab.validate import runs as r
 
@@ -75,13 +76,11 @@ def test_case_table_has_every_group_and_no_smooth_joint_option():
     names = [run.name for run in lab]
     assert len(names) == len(set(names))
     assert {c.run for c in checks} <= set(names)
+    options = ("sj_closure", "sj_shear_start", "sj_sections")
+    defaults = tuple(SmoothJointConfig.model_fields[k].default for k in options)
     for run in lab:  # the defaults: no run sets a smooth-joint option
         law = run.config.joint.law
-        assert (law.sj_closure, law.sj_shear_start, law.sj_sections) == (
-            "incremental",
-            "unloaded",
-            "disc",
-        )
+        assert tuple(getattr(law, k) for k in options) == defaults, run.name
 
 
 def fake_run(run: r.LabRun, folder, threads, progress):

@@ -24,6 +24,19 @@
 //! jumps when a neighbour forms or goes, as it would if tributaries were shared out again), and
 //! the joint's sum is exact at the reference state either way.
 //!
+//! Reference. A cut leaves discs straddling the joint line, so a pair across it overlaps in its
+//! extents along n_j (r_a + r_b - (x_b - x_a) . n_j) by up to a diameter at no load.
+//! [`crate::World::set_joint_reference`] records every particle's position as the surfaces'
+//! unloaded state: a contact that forms across the joint from then on starts with the offset
+//! max(0, r_a + r_b - (X_b - X_a) . n_j) at the reference positions X, which the geometric closure
+//! subtracts, so its closure is the approach of the two discs along n_j since the reference:
+//! the two blocks behave as two mated surfaces (rigid block motions give every pair the same
+//! closure, a slide along a tooth face none, a lift off the lee face an opening), whenever the
+//! pair meets. Pairs whose extents did not overlap at the reference get no offset (their discs'
+//! own extents bound them, as without a reference). The incremental closure ignores the offset.
+//! The joint's slip at a referenced pair is likewise its discs' tangential displacement since
+//! the reference, so a dilation angle's closure, tan(psi) times the slip, is the joint's too.
+//!
 //! Existing contacts across a new joint are re-made as smooth joints when it is added (the "cut"
 //! method; a bond across the cut is removed without a crack record). Joint-side checking can be
 //! switched off (`set_joint_side_checking(false)`): contacts formed from then on get their law from
@@ -48,10 +61,35 @@ pub struct Joint {
     /// PFC's, until [`crate::World::normalize_joint_sections`] sets it; see the module header).
     #[serde(default = "unit_scale")]
     pub section_scale: f64,
+    /// The surfaces' reference: every particle's position when
+    /// [`crate::World::set_joint_reference`] was called (empty: none; module header, "Reference").
+    #[serde(default)]
+    pub reference: Vec<[f64; 2]>,
 }
 
 fn unit_scale() -> f64 {
     1.0
+}
+
+/// What a new contact across a joint is made of (see [`Joints::across`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Across {
+    pub law: u16,
+    pub nj: [f64; 2],
+    pub scale: f64,
+    /// The pair at the joint's reference positions; None without a reference.
+    pub reference: Option<Reference>,
+}
+
+/// A pair across a joint at the joint's reference positions X (module header, "Reference").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference {
+    /// Its extent overlap along n_j, max(0, r_a + r_b - (X_b - X_a) . n_j): the closure the
+    /// surfaces had there, which the pair does not carry.
+    pub offset: f64,
+    /// Its lateral separation (X_b - X_a) . t_j, t_j = (-n_j.y, n_j.x): where the joint's slip at
+    /// the pair is counted from.
+    pub lateral: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -83,12 +121,19 @@ impl Joints {
             }
             self.sides.push(bits);
         }
+        // A particle added after the reference was taken is referenced where it is added.
+        for joint in self.list.iter_mut().filter(|j| !j.reference.is_empty()) {
+            joint
+                .reference
+                .extend(x.iter().zip(y).map(|(&xi, &yi)| [xi, yi]));
+        }
     }
 
-    /// The law and joint normal (oriented from a's side into b's) of a new contact between a
-    /// and b if a joint separates them and joint-side checking is on.
+    /// The law, joint normal (oriented from a's side into b's), section factor and reference
+    /// offset (module header, "Reference") of a new contact between a and b if a joint separates
+    /// them and joint-side checking is on.
     #[inline]
-    pub(crate) fn across(&self, p: &Particles, a: usize, b: usize) -> Option<(u16, [f64; 2], f64)> {
+    pub(crate) fn across(&self, p: &Particles, a: usize, b: usize) -> Option<Across> {
         if !self.checking {
             return None;
         }
@@ -102,7 +147,23 @@ impl Joints {
         let n = normal_at(&joint.points, contact_point(p, a, b));
         let b_on_side_2 = (sb >> j) & 1 == 1;
         let nj = if b_on_side_2 { n } else { [-n[0], -n[1]] };
-        Some((joint.law, nj, joint.section_scale))
+        let reference = match (joint.reference.get(a), joint.reference.get(b)) {
+            (Some(xa), Some(xb)) => {
+                let d = [xb[0] - xa[0], xb[1] - xa[1]];
+                let sep = d[0] * nj[0] + d[1] * nj[1];
+                Some(Reference {
+                    offset: (p.r[a] + p.r[b] - sep).max(0.0),
+                    lateral: d[1] * nj[0] - d[0] * nj[1],
+                })
+            }
+            _ => None,
+        };
+        Some(Across {
+            law: joint.law,
+            nj,
+            scale: joint.section_scale,
+            reference,
+        })
     }
 
     pub(crate) fn check(&self, n_particles: usize, laws: &[Law]) -> Result<()> {
@@ -116,6 +177,12 @@ impl Joints {
             validate_polyline(&j.points)?;
             if !laws.get(j.law as usize).is_some_and(Law::joins) {
                 return Err(Error::invalid("joints", "a joint refers to a missing law"));
+            }
+            if !(j.reference.is_empty() || j.reference.len() == n_particles) {
+                return Err(Error::invalid(
+                    "joints",
+                    "a reference does not match the particles",
+                ));
             }
             if !(j.section_scale.is_finite() && j.section_scale > 0.0) {
                 return Err(Error::invalid("joints", "a section scale is not > 0"));

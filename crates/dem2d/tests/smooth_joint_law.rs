@@ -68,9 +68,10 @@ fn contact_state_stays_small() {
         std::mem::size_of::<dem2d::contact::ParallelBondState>(),
         std::mem::size_of::<dem2d::contact::SmoothJointState>()
     );
-    // The parallel bond's state (40 bytes) sets the enum's size; the joint's (48 bytes, with the
-    // geometric mode's force across) is boxed so that it does not grow every contact's slot.
-    assert!(std::mem::size_of::<dem2d::contact::SmoothJointState>() <= 48);
+    // The parallel bond's state (40 bytes) sets the enum's size; the joint's (56 bytes, with the
+    // geometric mode's force across and reference offset) is boxed so that it does not grow
+    // every contact's slot.
+    assert!(std::mem::size_of::<dem2d::contact::SmoothJointState>() <= 56);
     assert!(std::mem::size_of::<dem2d::ContactState>() <= 48);
 }
 

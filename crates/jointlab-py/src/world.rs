@@ -466,6 +466,14 @@ impl PyWorld {
         self.inner.normalize_joint_sections(joint).map_err(to_py)
     }
 
+    /// Take the particles' present positions as joint `joint`'s unloaded surfaces: contacts
+    /// across it start again from them, unloaded, and in the geometric closure a pair's closure
+    /// is its discs' approach along the joint normal since then (docs/models/smooth_joint.md,
+    /// "Reference surfaces").
+    fn set_joint_reference(&mut self, joint: usize) -> PyResult<()> {
+        self.inner.set_joint_reference(joint).map_err(to_py)
+    }
+
     /// The section factor of joint `joint` (1 until normalised).
     fn joint_section_scale(&self, joint: usize) -> PyResult<f64> {
         self.inner.joint_section_scale(joint).map_err(to_py)

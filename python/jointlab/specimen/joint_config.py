@@ -14,7 +14,7 @@ for shear box genesis with non-unified sizes, ``[joint.upper]`` / ``[joint.lower
     sj_kn = "11.6 GPa/m"
     sj_ks = "4.5 GPa/m"
     sj_fric = 0.7
-    sj_closure = "geometric"      # default "incremental" (PFC's)
+    sj_closure = "geometric"      # the default; "incremental" is PFC's
     [joint.upper]                 # radius range of the block above (default: the packing's)
     r_min = "0.3 mm"
     r_max = "0.75 mm"
@@ -43,12 +43,15 @@ class SmoothJointConfig(FrozenModel):
     ``sj_bb_kini``, ``sj_bb_vm``, ``sj_bb_kwall``, ``sj_bb_dmax``; the improved shear box genesis
     study's Table 4: 6 GPa/m, 0.397 mm, 100 GPa/m, 0.3 mm).
 
-    ``sj_closure``: ``"incremental"`` (default, PFC's) accumulates the closure from the moment two
-    discs touch, so a pair that meets sideways while the blocks interpenetrate starts unloaded
-    and a sliding joint sinks contact after contact; ``"geometric"`` takes the overlap of the two
-    discs' extents along the joint normal, so the blocks act as two surfaces (engine
-    ``sj_geom = True``; docs/models/smooth_joint.md, "Closure modes", has the lab numbers). Not for
-    a cut specimen, whose discs straddle the joint line.
+    ``sj_closure``: ``"geometric"`` (default) takes the closure from the two discs' positions
+    along the joint normal, so the blocks act as two surfaces whatever contacts come and go: in
+    shear box genesis the overlap of the discs' extents, in a cut specimen the discs' approach
+    since the cut (the packing as cut is the joint's reference; engine ``sj_geom = True``).
+    ``"incremental"`` is PFC's: the closure accumulates from the moment two discs touch, so a
+    pair that meets sideways while the blocks interpenetrate starts unloaded and a sliding joint
+    sinks contact after contact. docs/models/smooth_joint.md ("Closure modes", "Reference
+    surfaces") has the derivation and the lab numbers of both; ``sj_closure = "incremental"``
+    with the other defaults is PFC's smooth joint, bit for bit the formulation jointlab had.
 
     ``sj_shear_start``: ``"unloaded"`` (default, PFC's) starts every new contact with no shear
     force; ``"mobilised"`` keeps a young contact's shear force at least at the joint's mean
@@ -79,7 +82,7 @@ class SmoothJointConfig(FrozenModel):
     sj_bb_vm: Length | None = Field(default=None, gt=0)
     sj_bb_kwall: StiffnessPerArea | None = Field(default=None, gt=0)
     sj_bb_dmax: Length | None = Field(default=None, gt=0)
-    sj_closure: Literal["incremental", "geometric"] = "incremental"
+    sj_closure: Literal["incremental", "geometric"] = "geometric"
     sj_sections: Literal["joint_length", "disc"] = "disc"
     sj_shear_start: Literal["unloaded", "mobilised"] = "unloaded"
 
@@ -292,15 +295,4 @@ class JointConfig(FrozenModel):
         for name in ("floaters_across_divider", "seat_after_release"):
             if self.method == "cut" and getattr(self, name):
                 raise ValueError(f"joint.{name} needs method = 'shear_box' (a cut has no divider)")
-        if self.method == "cut" and self.law.sj_closure == "geometric":
-            raise ValueError(CUT_GEOMETRIC)
         return self
-
-
-# A cut packing has discs straddling the profile: pairs side by side across it would start with
-# geometric closures of about a diameter (forces of kn A (r_a + r_b)), not the packing's own.
-CUT_GEOMETRIC = (
-    "joint.law.sj_closure = 'geometric' needs method = 'shear_box': a cut specimen's discs "
-    "straddle the joint line, so side-by-side pairs across it would start with closures of about "
-    "a diameter; use sj_closure = 'incremental' with a cut joint"
-)

@@ -134,8 +134,13 @@ def build_jointed_specimen(
             seat=joint.seat_after_release,
         )
     else:
-        # One packing, bonded, then cut: the bonds across go and their contacts become joints.
-        hooks = dict(after_bonds=add)
+        # One packing, bonded, then cut: the bonds across go and their contacts become joints,
+        # and the packing as cut is the joint's reference (its two surfaces, unloaded).
+        def cut(world) -> None:
+            add(world)
+            world.set_joint_reference(index[-1])
+
+        hooks = dict(after_bonds=cut)
     spec = build_specimen(packing, material, threads=threads, progress=progress, **hooks)
     j = index[0]
     w = spec.world

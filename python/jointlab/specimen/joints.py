@@ -20,7 +20,7 @@ from jointlab.profiles import Profile
 from jointlab.specimen.config import PackingConfig
 from jointlab.specimen.divider import Divider
 from jointlab.specimen.genesis import Specimen
-from jointlab.specimen.joint_config import CUT_GEOMETRIC, BlockSizes, SmoothJointConfig
+from jointlab.specimen.joint_config import BlockSizes, SmoothJointConfig
 
 # Relative slack on the specimen width when a profile is compared with it (round-off of mm).
 WIDTH_SLACK = 1e-9
@@ -245,9 +245,10 @@ def cut_joint(specimen: Specimen, polyline, joint: SmoothJointConfig, *, law: st
     """Cut a joint along `polyline` ((N, 2), m) into the specimen; returns its index.
 
     Bonds across it are removed and the contacts across it become smooth joints of law `law`.
+    The packing as cut is the joint's reference (its two surfaces, unloaded): in the geometric
+    closure a pair's closure is its discs' approach along the joint normal since the cut
+    (docs/models/smooth_joint.md, "Reference surfaces").
     """
-    if joint.sj_closure == "geometric":
-        raise JointError(CUT_GEOMETRIC)
     pts = np.asarray(polyline, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 2:
         raise JointError(f"joint: the polyline must be an (N, 2) array, got shape {pts.shape}")
@@ -255,4 +256,6 @@ def cut_joint(specimen: Specimen, polyline, joint: SmoothJointConfig, *, law: st
     if hi[0] <= 0 or lo[0] >= specimen.width or hi[1] <= 0 or lo[1] >= specimen.height:
         raise JointError("joint: the polyline lies entirely outside the specimen")
     check_max_closure(joint, {"the specimen's smallest disc": specimen.r_min})
-    return add_joint(specimen.world, pts, joint, law=law)
+    j = add_joint(specimen.world, pts, joint, law=law)
+    specimen.world.set_joint_reference(j)
+    return j

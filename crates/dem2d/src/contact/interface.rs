@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
+use crate::joints::Reference;
 
 /// How a bond failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -180,8 +181,16 @@ pub trait LawHooks: ContactLaw {
     }
 
     /// The state of a new contact across a joint whose normal, oriented from a's side into b's,
-    /// is `nj`, and whose section is `scale` times the law's own (the joint's factor).
-    fn new_joint_state(&self, pair: Pair, _nj: [f64; 2], _scale: f64) -> Self::State {
+    /// is `nj`, and whose section is `scale` times the law's own (the joint's factor);
+    /// `reference`: the pair at the joint's reference positions, if the joint has one
+    /// (`crate::joints`, "Reference").
+    fn new_joint_state(
+        &self,
+        pair: Pair,
+        _nj: [f64; 2],
+        _scale: f64,
+        _reference: Option<Reference>,
+    ) -> Self::State {
         self.new_state(pair)
     }
 

@@ -18,6 +18,7 @@ use crate::contact::law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 use crate::contact::law::smooth_joint::{SmoothJointLaw, SmoothJointState};
 use crate::contact::params::Param;
 use crate::error::{Error, Result};
+use crate::joints::Reference;
 
 /// A law's own state inside a contact's [`ContactState`]: written by [`laws!`] for every row.
 pub trait LawState: LawHooks {
@@ -79,13 +80,20 @@ macro_rules! laws {
 
             /// The state of a new contact across a joint whose normal, oriented from a's side
             /// into b's, is `nj`, and whose section is `scale` times the law's own (the joint's
-            /// factor); see [`LawHooks::new_joint_state`].
+            /// factor), with its place at the joint's reference if it has one; see
+            /// [`LawHooks::new_joint_state`].
             #[inline]
-            pub fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> ContactState {
+            pub fn new_joint_state(
+                &self,
+                pair: Pair,
+                nj: [f64; 2],
+                scale: f64,
+                reference: Option<Reference>,
+            ) -> ContactState {
                 match self {
-                    $(Law::$variant(l) => {
-                        ContactState::$variant(l.new_joint_state(pair, nj, scale).into())
-                    })+
+                    $(Law::$variant(l) => ContactState::$variant(
+                        LawHooks::new_joint_state(l, pair, nj, scale, reference).into(),
+                    ),)+
                 }
             }
 
@@ -277,7 +285,7 @@ mod tests {
             for (j, other) in laws.iter().enumerate() {
                 assert_eq!(l.owns(&other.new_state(pair)), i == j);
                 assert_eq!(
-                    l.owns(&other.new_joint_state(pair, [0.0, 1.0], 1.0)),
+                    l.owns(&other.new_joint_state(pair, [0.0, 1.0], 1.0, None)),
                     i == j
                 );
             }

@@ -38,6 +38,7 @@ impl World {
             points: polyline.to_vec(),
             law: l,
             section_scale: 1.0,
+            reference: Vec::new(),
         });
         if self.joints.checking {
             // Contacts that already cross the new joint become smooth joints now.
@@ -45,14 +46,15 @@ impl World {
                 let [a, b] = self.pp.ids[c];
                 let (a, b) = (a as usize, b as usize);
                 let lowest = (self.joints.sides[a] ^ self.joints.sides[b]).trailing_zeros();
-                if let Some((_, nj, scale)) = self.joints.across(p, a, b) {
+                if let Some(x) = self.joints.across(p, a, b) {
                     if lowest as usize == j {
                         let pair = Pair::Particles {
                             ra: p.r[a],
                             rb: p.r[b],
                         };
                         self.pp.law[c] = l;
-                        self.pp.state[c] = self.laws[l as usize].new_joint_state(pair, nj, scale);
+                        self.pp.state[c] =
+                            self.laws[l as usize].new_joint_state(pair, x.nj, x.scale, x.reference);
                     }
                 }
             }
@@ -120,6 +122,41 @@ impl World {
         // The time step must see the new stiffnesses.
         self.dirty = true;
         Ok(scale)
+    }
+
+    /// Take the particles' present positions as joint `joint`'s unloaded surfaces (the module
+    /// header of `crate::joints`, "Reference"): every contact across it starts again from them,
+    /// unloaded (keeping the joint's section factor), and contacts that form across it later
+    /// start with their offset from them. For a cut joint, right after the cut. Errors if the
+    /// joint does not exist.
+    pub fn set_joint_reference(&mut self, joint: usize) -> Result<()> {
+        let Some(jt) = self.joints.list.get_mut(joint) else {
+            return Err(Error::invalid(
+                "joint",
+                format!("{joint} does not exist ({} joints)", self.joints.list.len()),
+            ));
+        };
+        let p = &self.particles;
+        jt.reference = p.x.iter().zip(&p.y).map(|(&x, &y)| [x, y]).collect();
+        let l = jt.law;
+        for c in 0..self.pp.len() {
+            let [a, b] = self.pp.ids[c];
+            let (a, b) = (a as usize, b as usize);
+            let diff = self.joints.sides[a] ^ self.joints.sides[b];
+            if self.pp.law[c] != l || diff == 0 || diff.trailing_zeros() as usize != joint {
+                continue;
+            }
+            if let Some(x) = self.joints.across(p, a, b) {
+                let pair = Pair::Particles {
+                    ra: p.r[a],
+                    rb: p.r[b],
+                };
+                self.pp.state[c] =
+                    self.laws[l as usize].new_joint_state(pair, x.nj, x.scale, x.reference);
+            }
+        }
+        self.dirty = true;
+        Ok(())
     }
 
     /// The section factor of joint `joint` (1 until normalised).

@@ -87,12 +87,15 @@ impl World {
                 let (a, b) = (a as usize, b as usize);
                 // Joint-side checking first: a pair split by a joint is a smooth joint, whatever
                 // the group table says (a bit test per new pair; the force pass is untouched).
-                if let Some((l, nj, scale)) = joints.across(p, a, b) {
+                if let Some(x) = joints.across(p, a, b) {
                     let pair = Pair::Particles {
                         ra: p.r[a],
                         rb: p.r[b],
                     };
-                    return (l, laws[l as usize].new_joint_state(pair, nj, scale));
+                    return (
+                        x.law,
+                        laws[x.law as usize].new_joint_state(pair, x.nj, x.scale, x.reference),
+                    );
                 }
                 let l = assign
                     .law_for(p.group[a], p.group[b])

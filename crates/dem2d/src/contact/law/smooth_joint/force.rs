@@ -44,6 +44,25 @@ impl SmoothJointLaw {
         }
     }
 
+    /// Reference dilation: tan(psi) times the joint's slip at a referenced pair, i.e. its discs'
+    /// lateral displacement since the reference (`lateral` now against `ref_lateral`) less the
+    /// shear spring's elastic part |Fs| / (ks A). A pair that meets after the blocks slid takes
+    /// the joint's dilation there, as it takes the joint's closure, where a per-contact sum
+    /// would start again from 0 at every contact turnover.
+    #[inline]
+    pub(super) fn reference_dilation(&self, s: &SmoothJointState, lateral: f64) -> f64 {
+        if self.tan_psi == 0.0 {
+            return 0.0;
+        }
+        let moved = (lateral - s.ref_lateral as f64).abs();
+        let elastic = if self.sj_ks > 0.0 {
+            s.fs.abs() / (self.sj_ks * s.area)
+        } else {
+            0.0
+        };
+        self.tan_psi * (moved - elastic).max(0.0)
+    }
+
     /// Bond failure under trial forces (fn_, fs_trial); None while it holds.
     #[inline]
     fn failure(&self, s: &SmoothJointState, fn_: f64, fs_trial: f64) -> Option<FailureInfo> {
@@ -83,7 +102,15 @@ impl ContactLaw for SmoothJointLaw {
         let t = [-n[1], n[0]];
         let du = [g.dv[0] * g.dt, g.dv[1] * g.dt];
         let mut ext = 0.0;
-        if self.geometric {
+        let referenced = self.geometric && s.ref_lateral.is_finite();
+        if referenced {
+            // The extent overlap less the reference's offset: the discs' approach since the
+            // reference, plus the joint's dilation there (both from the centres, every step).
+            ext = extent_overlap(g, n);
+            s.geo = ext as f32;
+            let lateral = (g.ra + g.rb - g.overlap) * (g.n[1] * n[0] - g.n[0] * n[1]);
+            s.delta = s.geo as f64 - s.offset as f64 + self.reference_dilation(s, lateral);
+        } else if self.geometric {
             // The closure the contact added on its own (dilation, bond offset) carries over; the
             // extent overlap is recomputed from the centres.
             let own = s.delta - s.geo as f64;
@@ -151,7 +178,10 @@ impl ContactLaw for SmoothJointLaw {
             if ks_a > 0.0 {
                 let slip = (fs_trial.abs() - limit) / ks_a;
                 out.friction = limit * slip;
-                s.delta += self.tan_psi * slip;
+                if !referenced {
+                    // A referenced pair's dilation follows the joint's slip (next step's closure).
+                    s.delta += self.tan_psi * slip;
+                }
             }
         } else {
             s.fs = fs_trial;
@@ -180,8 +210,9 @@ impl ContactLaw for SmoothJointLaw {
 
     #[inline]
     fn open(&self, s: &mut SmoothJointState) {
-        // Only reached for an unbonded joint whose discs have separated (large-strain mode).
-        s.delta = 0.0;
+        // Only reached for an unbonded joint whose discs have separated (large-strain mode): it
+        // starts again as a new contact would, from its reference offset (0 in incremental mode).
+        s.delta = -(s.offset as f64);
         s.fs = 0.0;
         s.geo = 0.0;
         s.ramp_cut = 0;

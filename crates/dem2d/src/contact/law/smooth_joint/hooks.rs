@@ -5,6 +5,7 @@
 use super::{SmoothJointLaw, SmoothJointState};
 use crate::contact::interface::{LawHooks, Pair};
 use crate::error::{Error, Result};
+use crate::joints::Reference;
 
 impl LawHooks for SmoothJointLaw {
     const BONDS: bool = true;
@@ -25,8 +26,22 @@ impl LawHooks for SmoothJointLaw {
     }
 
     #[inline]
-    fn new_joint_state(&self, pair: Pair, nj: [f64; 2], scale: f64) -> SmoothJointState {
-        SmoothJointLaw::new_joint_state(self, pair, nj, scale)
+    fn new_joint_state(
+        &self,
+        pair: Pair,
+        nj: [f64; 2],
+        scale: f64,
+        reference: Option<Reference>,
+    ) -> SmoothJointState {
+        let mut s = SmoothJointLaw::new_joint_state(self, pair, nj, scale);
+        if let (true, Some(r)) = (self.geometric, reference) {
+            // The closure starts at minus what the surfaces already overlapped at the reference
+            // (closure.rs, "Reference"); the slip is counted from the pair's lateral place there.
+            s.offset = r.offset as f32;
+            s.ref_lateral = r.lateral as f32;
+            s.delta = -(s.offset as f64);
+        }
+        s
     }
 
     /// PFC's section 2 lambda min(r1, r2).

@@ -86,11 +86,11 @@ pub struct SmoothJointLaw {
     tan_phi: f64,
 }
 
-/// Per-contact state, 48 bytes, boxed in `ContactState` (so the enum stays at the parallel
+/// Per-contact state, 56 bytes, boxed in `ContactState` (so the enum stays at the parallel
 /// bond's 40 plus its tag): the joint normal in f32 (a direction fixed at creation; 1e-7 is far
 /// below any geometric tolerance of a packing), the bond flag, and the geometric mode's closure
-/// reference, ramp share and force across.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// reference, ramp share, force across and reference offset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SmoothJointState {
     /// Accumulated closure delta (m), closing positive; < 0 only while bonded (tension).
     pub delta: f64,
@@ -120,6 +120,41 @@ pub struct SmoothJointState {
     pub on_ramp: bool,
     #[serde(default)]
     pub fn_across: f64,
+    /// Geometric mode: the pair's extent overlap at its joint's reference positions, which its
+    /// closure does not count (`crate::joints`, "Reference"; 0 without a reference). Fixed for the
+    /// contact's life, so that a pair that parts and meets again within the neighbour list
+    /// starts again from it (f32: 6e-8 of an overlap below a diameter). A bond installed on
+    /// the pair moves it, so that the bond starts from the contact's current force.
+    #[serde(default)]
+    pub offset: f32,
+    /// Geometric mode: the pair's lateral separation (x_b - x_a) . t_j at its joint's reference
+    /// (NaN: no reference, the closure's own part is carried from step to step). With it the
+    /// closure is recomputed each step as the extent overlap - offset + the dilation tan(psi)
+    /// times the joint's slip at the pair (`force.rs`, "reference dilation").
+    #[serde(default = "no_reference")]
+    pub ref_lateral: f32,
+}
+
+fn no_reference() -> f32 {
+    f32::NAN
+}
+
+impl Default for SmoothJointState {
+    fn default() -> Self {
+        SmoothJointState {
+            delta: 0.0,
+            fs: 0.0,
+            area: 0.0,
+            nj: [0.0, 0.0],
+            bonded: false,
+            geo: 0.0,
+            ramp_cut: 0,
+            on_ramp: false,
+            fn_across: 0.0,
+            offset: 0.0,
+            ref_lateral: no_reference(),
+        }
+    }
 }
 
 impl SmoothJointState {
@@ -286,6 +321,8 @@ impl SmoothJointLaw {
             ramp_cut: 0,
             on_ramp: false,
             fn_across: 0.0,
+            offset: 0.0,
+            ref_lateral: no_reference(),
         }
     }
 
@@ -297,6 +334,11 @@ impl SmoothJointLaw {
         if self.geometric {
             let n = s.normal();
             s.geo = (ra + rb - (dx * n[0] + dy * n[1])) as f32;
+            if s.ref_lateral.is_finite() {
+                // The closure is recomputed from the offset each step: move it instead.
+                let dil = self.reference_dilation(s, dy * n[0] - dx * n[1]);
+                s.offset = (s.geo as f64 + dil - s.delta) as f32;
+            }
             s.ramp_cut = 0;
             s.on_ramp = false;
             s.fn_across = 0.0;

@@ -58,8 +58,13 @@ fn walls_refuse_the_mobilised_start_and_the_geometric_closure() {
 #[test]
 fn a_joint_is_bonded_once_and_is_a_joints_law() {
     let l = law(&[]);
-    let mut s =
-        LawHooks::new_joint_state(&l, Pair::Particles { ra: 1e-3, rb: 2e-3 }, [0.0, -1.0], 2.0);
+    let mut s = LawHooks::new_joint_state(
+        &l,
+        Pair::Particles { ra: 1e-3, rb: 2e-3 },
+        [0.0, -1.0],
+        2.0,
+        None,
+    );
     assert_eq!((s.nj, s.area), ([0.0, -1.0], 2.0 * 2.0 * 1e-3));
     assert!(!l.bonded(&s) && !l.persistent(&s));
     assert!(l.install_bond(&mut s, 1e-3, 2e-3, 0.0, 3e-3));
