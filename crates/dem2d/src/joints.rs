@@ -44,6 +44,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::interface::Reference;
 use crate::contact::Law;
 use crate::error::{Error, Result};
 use crate::geometry::{contact_point, normal_at, side_of, validate_polyline};
@@ -79,17 +80,6 @@ pub(crate) struct Across {
     pub scale: f64,
     /// The pair at the joint's reference positions; None without a reference.
     pub reference: Option<Reference>,
-}
-
-/// A pair across a joint at the joint's reference positions X (module header, "Reference").
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Reference {
-    /// Its extent overlap along n_j, max(0, r_a + r_b - (X_b - X_a) . n_j): the closure the
-    /// surfaces had there, which the pair does not carry.
-    pub offset: f64,
-    /// Its lateral separation (X_b - X_a) . t_j, t_j = (-n_j.y, n_j.x): where the joint's slip at
-    /// the pair is counted from.
-    pub lateral: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,11 +1,22 @@
 //! What a contact law sees and returns: the contact's kinematics ([`Geometry`]), the kind of pair
 //! ([`Pair`]), the law's output ([`LawOutput`], with a bond failure's [`FailureInfo`]), the
-//! [`ContactLaw`] trait every law implements, and the parameter reader the laws share.
+//! [`ContactLaw`] trait every law implements, a joint contact's place at its joint's reference
+//! ([`Reference`]), and the parameter reader the laws share.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
-use crate::joints::Reference;
+
+/// A pair across a joint at the joint's reference positions X (`crate::joints`, "Reference").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference {
+    /// Its extent overlap along n_j, max(0, r_a + r_b - (X_b - X_a) . n_j): the closure the
+    /// surfaces had there, which the pair does not carry.
+    pub offset: f64,
+    /// Its lateral separation (X_b - X_a) . t_j, t_j = (-n_j.y, n_j.x): where the joint's slip at
+    /// the pair is counted from.
+    pub lateral: f64,
+}
 
 /// How a bond failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -12,13 +12,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::interface::{ContactLaw, LawHooks, Pair};
+use crate::contact::interface::{ContactLaw, LawHooks, Pair, Reference};
 use crate::contact::law::linear::{LinearLaw, LinearState};
 use crate::contact::law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 use crate::contact::law::smooth_joint::{SmoothJointLaw, SmoothJointState};
 use crate::contact::params::Param;
 use crate::error::{Error, Result};
-use crate::joints::Reference;
 
 /// A law's own state inside a contact's [`ContactState`]: written by [`laws!`] for every row.
 pub trait LawState: LawHooks {

@@ -16,7 +16,9 @@ pub mod laws;
 pub mod params;
 pub mod store;
 
-pub use interface::{ContactLaw, CrackMode, FailureInfo, Geometry, LawHooks, LawOutput, Pair};
+pub use interface::{
+    ContactLaw, CrackMode, FailureInfo, Geometry, LawHooks, LawOutput, Pair, Reference,
+};
 pub use law::linear::{LinearLaw, LinearState};
 pub use law::parallel_bond::{ParallelBondLaw, ParallelBondState};
 pub use law::smooth_joint::{SmoothJointLaw, SmoothJointState};

@@ -3,9 +3,8 @@
 //! pass the mobilised start takes the joint's mean mobilisation from its contacts.
 
 use super::{SmoothJointLaw, SmoothJointState};
-use crate::contact::interface::{LawHooks, Pair};
+use crate::contact::interface::{LawHooks, Pair, Reference};
 use crate::error::{Error, Result};
-use crate::joints::Reference;
 
 impl LawHooks for SmoothJointLaw {
     const BONDS: bool = true;
