@@ -141,6 +141,11 @@ def test_summary_holds_measured_values(folder):
     assert s["patton_peak_shear_stress_pa"] == pytest.approx(MU * h.normal_stress_pa[k], rel=1e-12)
     assert s["patton_peak_shear_stress_at_sigma_n0_pa"] == pytest.approx(MU * SIGMA, rel=1e-12)
     assert s["normal_stress_set_pa"] == SIGMA
+    # The discs as made: genesis scales every radius by common factors (the porosity, the
+    # locked-in stress), and a floater grows to at most 1.2 (the default factor) times the
+    # configured r_max, an absolute cap. BASE's range (SMALL changes only the box): 0.4-0.66 mm.
+    assert 0 < s["radius_min_m"] < s["radius_max_m"] <= 1.2 * 0.66e-3 * (1 + 1e-12)
+    assert s["radius_max_m"] / s["radius_min_m"] <= 1.2 * 0.66 / 0.4
 
 
 def _documented(section: str) -> list[str]:

@@ -1,7 +1,7 @@
-"""The smooth joint's closure mode in the config (``joint.law.sj_closure``): "geometric", the
-default, maps to the engine's ``sj_geom = True``, PFC's "incremental" to ``sj_geom = False``,
-and a cut joint takes the packing as cut as its reference surfaces, so the discs straddling the
-line do not load it."""
+"""The smooth joint's closure mode in the config (``joint.law.sj_closure``): the default,
+PFC's "incremental", keeps the engine's ``sj_geom = False``, "geometric" maps to ``sj_geom =
+True``, and a cut joint takes the packing as cut as its reference surfaces, so the discs
+straddling the line do not load it."""
 
 import numpy as np
 import pydantic
@@ -15,9 +15,9 @@ from jointlab.specimen.joints import add_joint, cut_joint
 LAW = {"sj_kn": "11.6 GPa/m", "sj_ks": "4.5 GPa/m", "sj_fric": 0.7}
 
 
-def test_default_is_geometric_and_incremental_passes_the_flag_off():
-    assert SmoothJointConfig(**LAW).engine_law().engine_params()["sj_geom"] is True
-    law = SmoothJointConfig(**LAW, sj_closure="incremental")
+def test_default_is_incremental_and_passes_the_flag_off():
+    law = SmoothJointConfig(**LAW)
+    assert law.sj_closure == "incremental"
     assert law.engine_law().engine_params()["sj_geom"] is False
 
 

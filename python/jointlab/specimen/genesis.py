@@ -100,6 +100,11 @@ class Specimen:
             genesis_friction=self.genesis_friction,
             genesis_steps=self.genesis_steps,
             floater_method=self.floater_method,
+            # The discs as made: genesis scales the radii by common factors (porosity, stress)
+            # and floater growth may take the largest past the configured r_max, by at most
+            # packing.floater_radius_factor.
+            radius_min_m=self.r_min,
+            radius_max_m=self.r_max,
         )
 
 

@@ -170,6 +170,8 @@ def summarize(cfg, h: pd.DataFrame, state: dict, world) -> dict:
         # Disc centres outside the box at the end (history.csv has it at every sample).
         "particles_lost": int(h["particles_lost"].iloc[-1]),
         "porosity": spec["porosity"],
+        "radius_min_m": spec["radius_min_m"],
+        "radius_max_m": spec["radius_max_m"],
         "joint_length_m": state["joint_length_m"],
         "consolidation_steps": state["consolidation_steps"],
         "steps": int(state["steps"]),
