@@ -312,17 +312,9 @@ impl SmoothJointLaw {
             Pair::Wall { r } => r,
         };
         SmoothJointState {
-            delta: 0.0,
-            fs: 0.0,
             area: scale * 2.0 * self.sj_rmul * r,
             nj: [nj[0] as f32, nj[1] as f32],
-            bonded: false,
-            geo: 0.0,
-            ramp_cut: 0,
-            on_ramp: false,
-            fn_across: 0.0,
-            offset: 0.0,
-            ref_lateral: no_reference(),
+            ..SmoothJointState::default()
         }
     }
 
