@@ -193,3 +193,49 @@ fn a_referenced_pair_dilates_by_the_joints_slip() {
         "Fs {fs} at the limit"
     );
 }
+
+// A bond installed on a referenced pair starts from the contact's force (pressed 1 um: kn A 1 um)
+// and does not dilate while it holds: slid 10 um along the joint (strengths far above the
+// 0.1 MPa-scale stresses here), its normal force stays kn A 1 um, where an unbonded pair would
+// have dilated to 800 N (the test above). To the same 1e-3 of kn A 1 um.
+#[test]
+fn a_bonded_referenced_pair_keeps_its_force_and_does_not_dilate() {
+    let law = law_params(
+        &[
+            ("sj_kn", KN),
+            ("sj_ks", 5e9),
+            ("sj_fric", 0.5),
+            ("sj_da", 0.5f64.atan()),
+            ("sj_ten", 1e12),
+            ("sj_coh", 1e12),
+        ],
+        &[("sj_geom", true)],
+    );
+    let mut w = World::new(params(|q| {
+        q.local_damping = 0.0;
+        q.timestep = TimeStep::Fixed(DT);
+    }))
+    .unwrap();
+    w.add_particles(&[0.0, 0.0], &[Y_A, Y_B], &[R, R], &[2650.0; 2], &[0; 2])
+        .unwrap();
+    w.define_law("rock", "linear", &lin(1e6, 1e6, 0.5)).unwrap();
+    w.define_law("joint", "smooth_joint", &law).unwrap();
+    w.set_default_law("rock").unwrap();
+    let j = w.add_joint(&[[-10.0, 0.0], [10.0, 0.0]], "joint").unwrap();
+    w.set_joint_reference(j).unwrap();
+    for i in 0..2 {
+        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
+    }
+    put_b(&mut w, 0.0, Y_B - CLOSE);
+    assert_eq!(w.install_bonds("joint", 0.0).unwrap(), 1);
+    w.cycle(1).unwrap();
+    assert!(
+        close_to(normal_force(&w), KN * A * CLOSE),
+        "{}",
+        normal_force(&w)
+    );
+    w.particles_mut().vx[1] = 1e-3;
+    w.cycle(10_000).unwrap();
+    let f = normal_force(&w);
+    assert!(close_to(f, KN * A * CLOSE), "{f}");
+}

@@ -1,7 +1,7 @@
 //! The smooth joint's closure: how its normal stress follows the closure (linear or
 //! Barton-Bandis), and the two ways the closure is measured.
 //!
-//! Closure modes (`sj_geom`). Off, the engine's default, is the incremental closure of `mod.rs` (PFC's). It
+//! Closure modes (`sj_geom`). Off, the default, is the incremental closure of `mod.rs` (PFC's). It
 //! has an artifact when two jointed blocks slide past each other: contacts are continually renewed,
 //! and a pair that meets laterally while the blocks interpenetrate by D starts at delta = 0 and
 //! keeps ~0 while its discs slide parallel to the joint, so it carries nothing and the blocks must
@@ -41,8 +41,7 @@
 //!   the joint line, so side-by-side pairs across it would start with closures of about a
 //!   diameter; with it, a pair's closure is its discs' approach since the cut.
 //!
-//! The engine's default stays PFC's incremental closure; the lab configs default to this one
-//! (docs/models/smooth_joint.md, "Closure modes").
+//! Why it is not the default yet, measured: docs/models/smooth_joint.md, "Closure modes".
 
 use serde::{Deserialize, Serialize};
 

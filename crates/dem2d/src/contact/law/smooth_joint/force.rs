@@ -49,9 +49,11 @@ impl SmoothJointLaw {
     /// shear spring's elastic part |Fs| / (ks A). A pair that meets after the blocks slid takes
     /// the joint's dilation there, as it takes the joint's closure, where a per-contact sum
     /// would start again from 0 at every contact turnover.
+    /// A bonded pair does not slip, so it does not dilate; a bond moves the lateral place to
+    /// where it was installed (`rebase_for_bond`).
     #[inline]
     pub(super) fn reference_dilation(&self, s: &SmoothJointState, lateral: f64) -> f64 {
-        if self.tan_psi == 0.0 {
+        if self.tan_psi == 0.0 || s.bonded {
             return 0.0;
         }
         let moved = (lateral - s.ref_lateral as f64).abs();

@@ -124,7 +124,8 @@ pub struct SmoothJointState {
     /// closure does not count (`crate::joints`, "Reference"; 0 without a reference). Fixed for the
     /// contact's life, so that a pair that parts and meets again within the neighbour list
     /// starts again from it (f32: 6e-8 of an overlap below a diameter). A bond installed on
-    /// the pair moves it, so that the bond starts from the contact's current force.
+    /// the pair moves it, so that the bond starts from the contact's current force, and moves
+    /// `ref_lateral` to its place then.
     #[serde(default)]
     pub offset: f32,
     /// Geometric mode: the pair's lateral separation (x_b - x_a) . t_j at its joint's reference
@@ -327,9 +328,10 @@ impl SmoothJointLaw {
             let n = s.normal();
             s.geo = (ra + rb - (dx * n[0] + dy * n[1])) as f32;
             if s.ref_lateral.is_finite() {
-                // The closure is recomputed from the offset each step: move it instead.
-                let dil = self.reference_dilation(s, dy * n[0] - dx * n[1]);
-                s.offset = (s.geo as f64 + dil - s.delta) as f32;
+                // The closure is recomputed from the offset each step: move it instead, and count
+                // the slip (the dilation) from where the bond is installed.
+                s.ref_lateral = (dy * n[0] - dx * n[1]) as f32;
+                s.offset = (s.geo as f64 - s.delta) as f32;
             }
             s.ramp_cut = 0;
             s.on_ramp = false;
