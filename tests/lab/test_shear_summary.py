@@ -41,7 +41,14 @@ class Cracked:
 
 def _state():
     return {
-        "specimen": {"particles": 200, "porosity": 0.17, "bonds": 10, "seconds": 1.0},
+        "specimen": {
+            "particles": 200,
+            "porosity": 0.17,
+            "bonds": 10,
+            "seconds": 1.0,
+            "radius_min_m": 4e-4,
+            "radius_max_m": 6.6e-4,
+        },
         "wall_seconds": 2.0,
         "joint_section_scale": 1.0,
         "joint_length_m": 0.02,

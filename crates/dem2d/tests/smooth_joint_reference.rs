@@ -239,3 +239,30 @@ fn a_bonded_referenced_pair_keeps_its_force_and_does_not_dilate() {
     let f = normal_force(&w);
     assert!(close_to(f, KN * A * CLOSE), "{f}");
 }
+
+// Reach: a referenced pair stays active up to 0.05 min(r_a, r_b) beyond touching, its share
+// W(u) = u^2 (3 - 2u), u = 1 + s / reach (s < 0: the gap), rising to 1 where the discs touch.
+// b's reference place has a gap of half the reach to a (d0 = 2R + 0.025 R, offset sideways);
+// pressed 1 um closer along n_j, the pair closes by 1 um and carries W kn A 1 um along n_j only
+// (the ramp's gradient is booked as energy supplied, not applied). To the file's 1e-3 of
+// kn A 1 um (the f32 offset and extent overlap, 4 mm each, round to 2.3e-10 m; W's 1/65535).
+#[test]
+fn a_referenced_pair_within_its_reach_carries_its_share() {
+    let reach = 0.05 * R;
+    let dy0 = Y_B - Y_A;
+    let x0 = ((2.0 * R + 0.5 * reach).powi(2) - dy0 * dy0).sqrt();
+    let mut w = world(true, x0, Y_B, true);
+    w.cycle(1).unwrap();
+    let f = put_b(&mut w, x0, Y_B - CLOSE);
+    let d = (x0 * x0 + (dy0 - CLOSE).powi(2)).sqrt();
+    let u = 1.0 + (2.0 * R - d) / reach;
+    let share = u * u * (3.0 - 2.0 * u);
+    assert!(share > 0.3 && share < 0.7, "{share}");
+    let want = share * KN * A * CLOSE;
+    assert!(close_to(f, want), "{f} vs {want}");
+    let force = w.particle_contacts().force[0];
+    assert!(
+        force[0].abs() < 1e-9 * want,
+        "no force along the pair's own normal: {force:?}"
+    );
+}

@@ -151,6 +151,13 @@ pub trait ContactLaw {
     fn persistent(&self, _s: &Self::State) -> bool {
         false
     }
+    /// How far beyond touching (m) an unbonded particle-pair contact of radii `ra`, `rb` stays
+    /// active (0: it opens where the discs part). Must stay below the neighbour list's margin
+    /// (0.2 r_min by default), which lists pairs that close to within it.
+    #[inline]
+    fn reach(&self, _s: &Self::State, _ra: f64, _rb: f64) -> f64 {
+        0.0
+    }
     /// Whether contacts of this law may overlap deeply by design (smooth joints let discs pass
     /// through each other), so the blow-up guard must not judge them by their overlap.
     fn allows_overlap(&self) -> bool {

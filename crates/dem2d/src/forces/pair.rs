@@ -161,7 +161,8 @@ pub(super) fn pair_kernel<L: ContactLaw>(
     let dy = pb.y - pa.y;
     let d2 = dx * dx + dy * dy;
     let sum = ra + rb;
-    if d2 >= sum * sum && !lw.persistent(st) {
+    let lim = sum + lw.reach(st, ra, rb);
+    if d2 >= lim * lim && !lw.persistent(st) {
         lw.open(st);
         *out = ContactOut::default();
         return;

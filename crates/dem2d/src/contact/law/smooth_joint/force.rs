@@ -2,7 +2,7 @@
 //! shear increments, bond failure, Coulomb slip with dilation, and the energy a break releases.
 
 use super::closure::extent_overlap;
-use super::ramp::{ramp, ramp_kept, FULL, RAMP_STIFFNESS};
+use super::ramp::{ramp, ramp_kept, ramp_reach, FULL, RAMP_STIFFNESS, REACH};
 use super::{SmoothJointLaw, SmoothJointState};
 use crate::contact::interface::{ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair};
 
@@ -156,8 +156,16 @@ impl ContactLaw for SmoothJointLaw {
             self.book_release(&mut out, held, s);
             return out;
         }
-        // Geometric mode: the creation ramp (W = 1 but in the outer part of the lateral window).
-        let r = if self.geometric {
+        // Geometric mode: the creation ramp (W = 1 but in the outer part of the lateral window;
+        // for a referenced pair, but within its reach beyond touching).
+        let reach = if referenced {
+            REACH * g.ra.min(g.rb)
+        } else {
+            0.0
+        };
+        let r = if referenced {
+            ramp_reach(g.overlap, reach)
+        } else if self.geometric {
             ramp(g.overlap, ext)
         } else {
             FULL
@@ -165,7 +173,7 @@ impl ContactLaw for SmoothJointLaw {
         // On the ramp the pair presses across the joint with more than W A sigma_n (the ramp's
         // own term, the gradient of W): friction is limited by that actual force.
         let fn_before = if r.on {
-            self.ramped(s, r, g, ext).2
+            self.ramped(s, r, g, ext, reach).2
         } else {
             self.closure.stress(s.delta) * s.area
         };
@@ -188,9 +196,10 @@ impl ContactLaw for SmoothJointLaw {
         } else {
             s.fs = fs_trial;
         }
+        let w_before = ramp_kept(s);
         if r.on {
             s.ramp_cut = r.cut;
-            let (along_nj, along_n, across) = self.ramped(s, r, g, ext);
+            let (along_nj, along_n, across) = self.ramped(s, r, g, ext, reach);
             s.on_ramp = true;
             s.fn_across = across;
             self.set_ramped_force(&mut out, s, (along_nj, along_n), g);
@@ -201,8 +210,22 @@ impl ContactLaw for SmoothJointLaw {
             let fn_ = self.closure.stress(s.delta) * s.area;
             self.set_force(&mut out, fn_, s.fs, n, t);
         }
+        if referenced {
+            // The share W changed without a force doing the work (see `ramped`): book it.
+            out.supplied += (ramp_kept(s) - w_before) * self.closure.energy(s.delta) * s.area;
+        }
         self.book_release(&mut out, held, s);
         out
+    }
+
+    /// A referenced pair stays active within its reach beyond touching (`ramp_reach`).
+    #[inline]
+    fn reach(&self, s: &SmoothJointState, ra: f64, rb: f64) -> f64 {
+        if self.geometric && s.ref_lateral.is_finite() && !s.bonded {
+            REACH * ra.min(rb)
+        } else {
+            0.0
+        }
     }
 
     #[inline]
@@ -227,8 +250,15 @@ impl ContactLaw for SmoothJointLaw {
         let ks = self.sj_ks * s.area;
         if self.geometric && !s.bonded {
             // Any unbonded geometric contact may enter its creation ramp before the next rebuild;
-            // its stiffness there is 3 k A (delta / g)^2 (at least the closure's own k A).
-            let g = s.geo as f64;
+            // its stiffness there is 3 k A (delta / g)^2 (at least the closure's own k A). A
+            // referenced pair's ramp runs over its reach, REACH min(r_a, r_b), in place of g: the
+            // smaller radius taken as A / (4 sj_rmul), half of what its section says with the
+            // joint's factor 1, so that a factor up to 2 still errs on the stiff side.
+            let g = if s.ref_lateral.is_finite() {
+                REACH * s.area / (4.0 * self.sj_rmul)
+            } else {
+                s.geo as f64
+            };
             let ratio = if g > 0.0 { (s.delta / g).max(1.0) } else { 1.0 };
             let k = RAMP_STIFFNESS * ratio * ratio * self.closure.max_tangent();
             return (k * s.area + ks, ks);

@@ -7,6 +7,17 @@
 //! gradient of that potential, is A [W sigma - e W' s / g^2] n_j + A [e W' / g] n through the
 //! centres: still exactly conservative (W is stored to 1/65535 for the energy books and used so in
 //! the force too).
+//!
+//! A referenced pair (a cut joint's reference surfaces, `crate::joints`) ramps instead over its
+//! reach, the gap of up to `REACH` min(r_a, r_b) beyond touching within which it stays active:
+//! u = 1 + s / reach, W = 1 once the discs touch, so a packing's pairs that touch across the cut
+//! carry their whole section (with u = s / g they sit at the edge of their windows, W ~ 0, and
+//! the joint's normal stiffness was 2.45 GPa/m against a set 6). Its force is W A sigma_n along
+//! n_j only, not the potential's gradient: that gradient's extra term, A e W' / reach along n,
+//! exceeds the pair's own force once the closure is longer than the reach (a soft joint: ~86 um
+//! at 1 MPa against a 20 um reach), and made the blocks ride over each other's pairs (measured:
+//! peak 1.20 mu sigma_n, servo error 8.3%). The energy A e dW that W's change adds without a
+//! force's work is booked as supplied (`LawOutput::supplied`), so the books still balance.
 
 use super::{SmoothJointLaw, SmoothJointState};
 use crate::contact::interface::{Geometry, LawOutput};
@@ -17,7 +28,8 @@ impl SmoothJointLaw {
     ///   F_b = A [W sigma - e W' s / g^2] n_j + A [e W' / g] n
     /// (d delta / d x_b = d g / d x_b = -n_j, d s / d x_b = -n; the contact's own closure c is a
     /// constant), as its two coefficients (along n_j, along n), and the force across the joint
-    /// F_b . n_j. `ext` is g, unrounded.
+    /// F_b . n_j. `ext` is g, unrounded. A referenced pair (`reach` > 0, `ramp_reach`) gets
+    /// F_b = A W sigma n_j alone (not a gradient: see below).
     #[inline]
     pub(super) fn ramped(
         &self,
@@ -25,11 +37,23 @@ impl SmoothJointLaw {
         r: Ramp,
         g: &Geometry,
         ext: f64,
+        reach: f64,
     ) -> (f64, f64, f64) {
         let n = s.normal();
-        let (sigma, e) = (self.closure.stress(s.delta), self.closure.energy(s.delta));
-        let along_nj = s.area * (r.w * sigma - e * r.dw * g.overlap / (ext * ext));
-        let along_n = s.area * e * r.dw / ext;
+        let sigma = self.closure.stress(s.delta);
+        let (along_nj, along_n) = if reach > 0.0 {
+            // A referenced pair: W A sigma_n along n_j only. The ramp's own gradient term,
+            // A e W' / reach along n, would exceed the pair's force wherever the closure is
+            // longer than the reach (a soft joint); the energy A e dW it leaves out is booked as
+            // supplied instead (`force`), so the books still balance.
+            (s.area * r.w * sigma, 0.0)
+        } else {
+            let e = self.closure.energy(s.delta);
+            (
+                s.area * (r.w * sigma - e * r.dw * g.overlap / (ext * ext)),
+                s.area * e * r.dw / ext,
+            )
+        };
         let across = along_nj + along_n * (g.n[0] * n[0] + g.n[1] * n[1]);
         (along_nj, along_n, across)
     }
@@ -90,9 +114,28 @@ pub(super) const FULL: Ramp = Ramp {
     cut: 0,
 };
 
+/// A referenced pair's reach (`crate::joints`, "Reference"): it stays active up to this
+/// fraction of its smaller radius beyond touching, and its ramp runs over that gap (W = 1 once
+/// the discs touch). 0.05 r stays inside the neighbour list's default margin, 0.2 r_min, for
+/// radius ratios up to 4.
+pub(super) const REACH: f64 = 0.05;
+
+/// The ramp of a referenced pair at overlap `s` (negative: a gap) within its reach `reach`:
+/// u = 1 + s / reach, so W rises from 0 where the gap is the reach to 1 where the discs touch.
+/// A pair of a packing that touches across a cut carries its whole section from the start; the
+/// extent ramp would give it W ~ 3 (s / g)^2, almost nothing.
+#[inline]
+pub(super) fn ramp_reach(s: f64, reach: f64) -> Ramp {
+    smoothstep(1.0 + s / reach)
+}
+
 #[inline]
 pub(super) fn ramp(s: f64, g: f64) -> Ramp {
-    let u = s / g;
+    smoothstep(s / g)
+}
+
+#[inline]
+fn smoothstep(u: f64) -> Ramp {
     if u >= 1.0 {
         return FULL;
     }
