@@ -35,6 +35,23 @@ fn joint_law(geom: bool) -> Vec<(String, Param)> {
 /// a at (0, Y_A), b at (x_b, y_b), both fixed, the joint y = 0; the reference taken now if
 /// `reference`.
 fn world(geom: bool, x_b: f64, y_b: f64, reference: bool) -> World {
+    world_with(&joint_law(geom), x_b, y_b, reference)
+}
+
+/// The joint law psi = atan(0.5), ks = 5e9 Pa/m, mu = 0.5, geometric, plus `extra`.
+fn dilating_law(extra: &[(&str, f64)]) -> Vec<(String, Param)> {
+    let mut numbers = vec![
+        ("sj_kn", KN),
+        ("sj_ks", 5e9),
+        ("sj_fric", 0.5),
+        ("sj_da", 0.5f64.atan()),
+    ];
+    numbers.extend(extra);
+    law_params(&numbers, &[("sj_geom", true)])
+}
+
+/// `world` with the joint law `law`.
+fn world_with(law: &[(String, Param)], x_b: f64, y_b: f64, reference: bool) -> World {
     let mut w = World::new(params(|q| {
         q.local_damping = 0.0;
         q.timestep = TimeStep::Fixed(DT);
@@ -43,8 +60,7 @@ fn world(geom: bool, x_b: f64, y_b: f64, reference: bool) -> World {
     w.add_particles(&[0.0, x_b], &[Y_A, y_b], &[R, R], &[2650.0; 2], &[0; 2])
         .unwrap();
     w.define_law("rock", "linear", &lin(1e6, 1e6, 0.5)).unwrap();
-    w.define_law("joint", "smooth_joint", &joint_law(geom))
-        .unwrap();
+    w.define_law("joint", "smooth_joint", law).unwrap();
     w.set_default_law("rock").unwrap();
     let j = w.add_joint(&[[-10.0, 0.0], [10.0, 0.0]], "joint").unwrap();
     if reference {
@@ -156,30 +172,7 @@ fn a_reference_for_a_missing_joint_is_refused() {
 // same here (no turnover), so the turnover case is checked by the lab (docs).
 #[test]
 fn a_referenced_pair_dilates_by_the_joints_slip() {
-    let law = law_params(
-        &[
-            ("sj_kn", KN),
-            ("sj_ks", 5e9),
-            ("sj_fric", 0.5),
-            ("sj_da", 0.5f64.atan()),
-        ],
-        &[("sj_geom", true)],
-    );
-    let mut w = World::new(params(|q| {
-        q.local_damping = 0.0;
-        q.timestep = TimeStep::Fixed(DT);
-    }))
-    .unwrap();
-    w.add_particles(&[0.0, 0.0], &[Y_A, Y_B], &[R, R], &[2650.0; 2], &[0; 2])
-        .unwrap();
-    w.define_law("rock", "linear", &lin(1e6, 1e6, 0.5)).unwrap();
-    w.define_law("joint", "smooth_joint", &law).unwrap();
-    w.set_default_law("rock").unwrap();
-    let j = w.add_joint(&[[-10.0, 0.0], [10.0, 0.0]], "joint").unwrap();
-    w.set_joint_reference(j).unwrap();
-    for i in 0..2 {
-        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
-    }
+    let mut w = world_with(&dilating_law(&[]), 0.0, Y_B, true);
     let f0 = put_b(&mut w, 0.0, Y_B - CLOSE);
     assert!(close_to(f0, KN * A * CLOSE), "{f0}");
     // The shear spring sees velocities: slide b at 1 mm/s for 10000 steps of 1 us.
@@ -200,32 +193,8 @@ fn a_referenced_pair_dilates_by_the_joints_slip() {
 // have dilated to 800 N (the test above). To the same 1e-3 of kn A 1 um.
 #[test]
 fn a_bonded_referenced_pair_keeps_its_force_and_does_not_dilate() {
-    let law = law_params(
-        &[
-            ("sj_kn", KN),
-            ("sj_ks", 5e9),
-            ("sj_fric", 0.5),
-            ("sj_da", 0.5f64.atan()),
-            ("sj_ten", 1e12),
-            ("sj_coh", 1e12),
-        ],
-        &[("sj_geom", true)],
-    );
-    let mut w = World::new(params(|q| {
-        q.local_damping = 0.0;
-        q.timestep = TimeStep::Fixed(DT);
-    }))
-    .unwrap();
-    w.add_particles(&[0.0, 0.0], &[Y_A, Y_B], &[R, R], &[2650.0; 2], &[0; 2])
-        .unwrap();
-    w.define_law("rock", "linear", &lin(1e6, 1e6, 0.5)).unwrap();
-    w.define_law("joint", "smooth_joint", &law).unwrap();
-    w.set_default_law("rock").unwrap();
-    let j = w.add_joint(&[[-10.0, 0.0], [10.0, 0.0]], "joint").unwrap();
-    w.set_joint_reference(j).unwrap();
-    for i in 0..2 {
-        w.particles_mut().fixity[i] = fix::X | fix::Y | fix::ROT;
-    }
+    let law = dilating_law(&[("sj_ten", 1e12), ("sj_coh", 1e12)]);
+    let mut w = world_with(&law, 0.0, Y_B, true);
     put_b(&mut w, 0.0, Y_B - CLOSE);
     assert_eq!(w.install_bonds("joint", 0.0).unwrap(), 1);
     w.cycle(1).unwrap();
