@@ -86,16 +86,8 @@ impl World {
         }
         let length = arc_length(&jt.points);
         let p = &self.particles;
-        let sides = &self.joints.sides;
-        // Contacts of this joint: its law, across it, and it the lowest joint between them (the
-        // rule `across` assigns by). Summed in contact order: deterministic.
-        let mine: Vec<usize> = (0..self.pp.len())
-            .filter(|&c| {
-                let [a, b] = self.pp.ids[c];
-                let diff = sides[a as usize] ^ sides[b as usize];
-                self.pp.law[c] == l && diff != 0 && diff.trailing_zeros() as usize == joint
-            })
-            .collect();
+        // Summed in contact order: deterministic.
+        let mine = self.contacts_of_joint(joint, l);
         let natural = |c: usize| {
             let [a, b] = self.pp.ids[c];
             let section = law.natural_section(p.r[a as usize], p.r[b as usize]);
@@ -139,13 +131,9 @@ impl World {
         let p = &self.particles;
         jt.reference = p.x.iter().zip(&p.y).map(|(&x, &y)| [x, y]).collect();
         let l = jt.law;
-        for c in 0..self.pp.len() {
+        for c in self.contacts_of_joint(joint, l) {
             let [a, b] = self.pp.ids[c];
             let (a, b) = (a as usize, b as usize);
-            let diff = self.joints.sides[a] ^ self.joints.sides[b];
-            if self.pp.law[c] != l || diff == 0 || diff.trailing_zeros() as usize != joint {
-                continue;
-            }
             if let Some(x) = self.joints.across(p, a, b) {
                 let pair = Pair::Particles {
                     ra: p.r[a],
@@ -157,6 +145,20 @@ impl World {
         }
         self.dirty = true;
         Ok(())
+    }
+
+    /// The contacts of joint `joint`, whose law is `law`: of that law, across the joint, and it
+    /// the lowest joint between their discs (the rule `Joints::across` assigns by), in contact
+    /// order.
+    fn contacts_of_joint(&self, joint: usize, law: u16) -> Vec<usize> {
+        let sides = &self.joints.sides;
+        (0..self.pp.len())
+            .filter(|&c| {
+                let [a, b] = self.pp.ids[c];
+                let diff = sides[a as usize] ^ sides[b as usize];
+                self.pp.law[c] == law && diff != 0 && diff.trailing_zeros() as usize == joint
+            })
+            .collect()
     }
 
     /// The section factor of joint `joint` (1 until normalised).
