@@ -14,7 +14,7 @@ for shear box genesis with non-unified sizes, ``[joint.upper]`` / ``[joint.lower
     sj_kn = "11.6 GPa/m"
     sj_ks = "4.5 GPa/m"
     sj_fric = 0.7
-    sj_closure = "geometric"      # default "incremental" (PFC's)
+    sj_closure = "geometric"      # the default; "incremental" is PFC's
     [joint.upper]                 # radius range of the block above (default: the packing's)
     r_min = "0.3 mm"
     r_max = "0.75 mm"
@@ -43,15 +43,15 @@ class SmoothJointConfig(FrozenModel):
     ``sj_bb_kini``, ``sj_bb_vm``, ``sj_bb_kwall``, ``sj_bb_dmax``; the improved shear box genesis
     study's Table 4: 6 GPa/m, 0.397 mm, 100 GPa/m, 0.3 mm).
 
-    ``sj_closure``: ``"incremental"`` (default, PFC's) accumulates the closure from the moment two
-    discs touch, so a pair that meets sideways while the blocks interpenetrate starts unloaded
-    and a sliding joint sinks contact after contact; ``"geometric"`` takes the closure from the
-    two discs' positions along the joint normal, so the blocks act as two surfaces whatever
-    contacts come and go: in shear box genesis the overlap of the discs' extents, in a cut
-    specimen the discs' approach since the cut (the packing as cut is the joint's reference;
-    engine ``sj_geom = True``). docs/models/smooth_joint.md ("Closure modes", "Reference
-    surfaces") has the lab numbers of both, and why the geometric closure is not the default yet
-    (a cut joint's normal stiffness is off the set law in it).
+    ``sj_closure``: ``"geometric"`` (default) takes the closure from the two discs' positions
+    along the joint normal, so the blocks act as two surfaces whatever contacts come and go: in
+    shear box genesis the overlap of the discs' extents, in a cut specimen the discs' approach
+    since the cut (the packing as cut is the joint's reference; engine ``sj_geom = True``).
+    ``"incremental"`` is PFC's formulation, kept bit for bit for users who must reproduce PFC
+    numbers: it accumulates the closure from the moment two discs touch, so a pair that meets
+    sideways while the blocks interpenetrate starts unloaded and a sliding joint sinks contact
+    after contact. docs/models/smooth_joint.md ("Closure modes", "Reference surfaces") has the
+    lab numbers of both and the physical argument.
 
     ``sj_shear_start``: ``"unloaded"`` (default, PFC's) starts every new contact with no shear
     force; ``"mobilised"`` keeps a young contact's shear force at least at the joint's mean
@@ -82,7 +82,7 @@ class SmoothJointConfig(FrozenModel):
     sj_bb_vm: Length | None = Field(default=None, gt=0)
     sj_bb_kwall: StiffnessPerArea | None = Field(default=None, gt=0)
     sj_bb_dmax: Length | None = Field(default=None, gt=0)
-    sj_closure: Literal["incremental", "geometric"] = "incremental"
+    sj_closure: Literal["incremental", "geometric"] = "geometric"
     sj_sections: Literal["joint_length", "disc"] = "disc"
     sj_shear_start: Literal["unloaded", "mobilised"] = "unloaded"
 
