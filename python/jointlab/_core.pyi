@@ -252,6 +252,11 @@ class World:
         is its discs' approach along the joint normal since then (docs/models/smooth_joint.md,
         "Reference surfaces").
         """
+    def joint_reference(self, joint: builtins.int) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The reference positions of joint `joint` ((N, 2) array, m, one row per particle; no rows
+        when it has none: `set_joint_reference`).
+        """
     def joint_section_scale(self, joint: builtins.int) -> builtins.float:
         r"""
         The section factor of joint `joint` (1 until normalised).

@@ -12,7 +12,10 @@ sigma(D) = sum_i A_i sigma_law(D - D_i) / L. Where the contact sections tile the
 A cut random packing has sum A_i / L = 1.2-1.3 at the start with PFC's sections; the section
 normalisation (sj_sections = "joint_length", set in the example) scales them to exactly 1 at the
 seated state. Pairs still close gaps as it loads, so its curve follows the rigid-block sum and is
-stiffer than the set law.
+stiffer than the set law. In the geometric closure (the default) a pair's closure is the blocks'
+approach since the cut whenever it meets, and a pair at a gap carries its share as it comes within
+reach (lab/closure/theory.GeometricRigidBlockClosure); test_geometric_rigid_block_sum_by_hand
+checks that sum, test_rigid_block_sum_by_hand PFC's incremental one.
 """
 
 import json
@@ -28,10 +31,12 @@ from jointlab.engine import World
 from jointlab.errors import JointlabError
 from jointlab.lab.closure.run import ClosureConfig, ClosureLoading, load_closure
 from jointlab.lab.closure.theory import (
+    GeometricRigidBlockClosure,
     RigidBlockClosure,
     calibrate_micro_law,
     law_closure,
     law_stress,
+    rigid_block_closure,
 )
 from jointlab.specimen import MaterialConfig, PackingConfig
 from jointlab.specimen.genesis import Specimen
@@ -66,7 +71,7 @@ TOL = 0.03
 LATTICE_TOL = 0.005
 
 
-def lattice(nx: int, ny: int, *, shift: float = 0.0, walls: bool = True):
+def lattice(nx: int, ny: int, *, shift: float = 0.0, walls: bool = True, law=LAW):
     """A square lattice of equal touching discs of radius R, bonded, with a horizontal joint
     between the two middle rows; the upper block shifted right by `shift` (m) and one disc
     shorter when shifted, so that it stays inside the box. Returns a JointedSpecimen."""
@@ -114,16 +119,18 @@ def lattice(nx: int, ny: int, *, shift: float = 0.0, walls: bool = True):
         material=MATERIAL,
     )
     poly = np.array([[0.0, height / 2], [width / 2, height / 2], [width, height / 2]])
-    j = cut_joint(spec, poly, LAW)
+    j = cut_joint(spec, poly, law)
     upper = ((w.joint_sides >> j) & 1).astype(bool)
-    return JointedSpecimen(spec, j, poly, upper, JointConfig(method="cut", law=LAW))
+    return JointedSpecimen(spec, j, poly, upper, JointConfig(method="cut", law=law))
 
 
 def test_rigid_block_sum_by_hand():
-    # Aligned rows: 12 pairs of section 2R = 1 mm over a 12 mm joint, all touching: phi = 1
-    # and the sum is the set law itself.
-    js = lattice(12, 4, walls=False)
-    rb = RigidBlockClosure(js.world, js.polyline, js.upper, LAW, js.length)
+    # PFC's incremental closure. Aligned rows: 12 pairs of section 2R = 1 mm over a 12 mm
+    # joint, all touching: phi = 1 and the sum is the set law itself.
+    law = LAW.model_copy(update={"sj_closure": "incremental"})
+    js = lattice(12, 4, walls=False, law=law)
+    rb = rigid_block_closure(js.world, js.polyline, js.upper, law, js.length)
+    assert isinstance(rb, RigidBlockClosure)
     assert rb.area_fraction == pytest.approx(1.0, rel=1e-12)
     d = np.array([1e-5, 1e-4, 0.25e-3, 0.32e-3])
     np.testing.assert_allclose(rb.stress(d), law_stress(LAW, d), rtol=1e-12)
@@ -131,13 +138,47 @@ def test_rigid_block_sum_by_hand():
     # Upper row shifted by R: each of its 11 discs sits on two lower ones at dx = +-R, which
     # touch once the blocks have approached by g = 2R - sqrt(4R^2 - R^2) = 2R (1 - sqrt(3)/2)
     # (134 um); then sigma = 22 x 2R x sigma_law(D - g) / 12 mm. Nothing touches at the start.
-    js = lattice(12, 4, shift=R, walls=False)
-    rb = RigidBlockClosure(js.world, js.polyline, js.upper, LAW, js.length)
+    js = lattice(12, 4, shift=R, walls=False, law=law)
+    rb = rigid_block_closure(js.world, js.polyline, js.upper, law, js.length)
     g = 2 * R * (1 - np.sqrt(3) / 2)
     assert rb.area_fraction == 0.0
     assert rb.stress(g - 1e-6) == 0.0
     for extra in (1e-5, 1e-4, 0.31e-3):
         want = 22 * 2 * R * float(law_stress(LAW, extra)) / 12e-3
+        assert rb.stress(g + extra) == pytest.approx(want, rel=1e-9)
+
+
+def test_geometric_rigid_block_sum_by_hand():
+    # The geometric closure (the default), the joint's reference the lattice as cut. Aligned
+    # rows: every pair's extent overlap and offset are 0 at the cut, so an approach D closes
+    # each by D and the sum is the set law, as in the incremental closure.
+    js = lattice(12, 4, walls=False)
+    ref = js.world.joint_reference(js.joint)
+    assert ref.shape == (js.world.positions.shape[0], 2)
+    rb = rigid_block_closure(js.world, js.polyline, js.upper, LAW, js.length, 1.0, ref)
+    assert isinstance(rb, GeometricRigidBlockClosure) and rb.referenced
+    assert rb.area_fraction == pytest.approx(1.0, rel=1e-12)
+    d = np.array([1e-5, 1e-4, 0.25e-3, 0.32e-3])
+    np.testing.assert_allclose(rb.stress(d), law_stress(LAW, d), rtol=1e-12)
+    np.testing.assert_allclose(rb.closure(law_stress(LAW, d)), d, rtol=1e-9)
+    # Shifted by R: the pairs at dx = +-R have extent overlap 2R - 2R = 0 at the cut, so their
+    # closure is the approach D itself, not D less the gap g = 2R (1 - sqrt(3)/2) they close
+    # first: once touching, sigma = 22 x 2R x sigma_law(D) / 12 mm. Before, within their reach
+    # 0.05 R (25 um) of touching, they carry the share W = u^2 (3 - 2u), u = 1 + s / reach
+    # (s the discs' overlap, negative): W = 1/2 where the gap is half the reach, at
+    # D = 2R - sqrt((2R + reach / 2)^2 - R^2); beyond the reach, nothing.
+    js = lattice(12, 4, shift=R, walls=False)
+    ref = js.world.joint_reference(js.joint)
+    rb = rigid_block_closure(js.world, js.polyline, js.upper, LAW, js.length, 1.0, ref)
+    g = 2 * R * (1 - np.sqrt(3) / 2)
+    reach = 0.05 * R
+    assert rb.area_fraction == 0.0
+    assert rb.stress(2 * R - np.sqrt((2 * R + reach) ** 2 - R**2) - 1e-7) == 0.0
+    half = 2 * R - np.sqrt((2 * R + reach / 2) ** 2 - R**2)
+    want_half = 0.5 * 22 * 2 * R * float(law_stress(LAW, half)) / 12e-3
+    assert rb.stress(half) == pytest.approx(want_half, rel=1e-9)
+    for extra in (1e-5, 1e-4, 0.15e-3):
+        want = 22 * 2 * R * float(law_stress(LAW, g + extra)) / 12e-3
         assert rb.stress(g + extra) == pytest.approx(want, rel=1e-9)
 
 
@@ -147,8 +188,9 @@ def test_calibration_keeps_the_set_law_where_the_contacts_tile_the_joint():
     # residual is round-off; 1e-9 is far above the bisection's 2^-60 and far below any change.
     js = lattice(12, 4, walls=False)
     stresses = np.linspace(0.5e6, 5e6, 10)
+    ref = js.world.joint_reference(js.joint)
     micro, residual = calibrate_micro_law(
-        js.world, js.polyline, js.upper, LAW, js.length, 1.0, stresses, 0.0
+        js.world, js.polyline, js.upper, LAW, js.length, 1.0, stresses, 0.0, ref
     )
     assert micro.sj_bb_kini == pytest.approx(LAW.sj_bb_kini, rel=1e-9)
     assert micro.sj_bb_vm == pytest.approx(LAW.sj_bb_vm, rel=1e-9)
@@ -233,23 +275,26 @@ def test_random_cut_joint_follows_its_contacts(quick_run):
     summary = json.loads((quick_run / "summary.json").read_text())
     load, _ = _branches(h, 1)
     s, d = load.joint_normal_stress_pa.to_numpy(), load.joint_closure_m.to_numpy()
-    # Against the rigid-block sum over this joint's own contacts (test_rigid_block_sum_by_hand
-    # checks that sum): within 3% over the loaded range.
+    # Against the rigid-block sum over this joint's own contacts
+    # (test_geometric_rigid_block_sum_by_hand checks that sum): within 3% over the loaded range.
     assert abs(summary["rigid_block_max_deviation_fraction"]) < TOL
     # Sections normalised (sj_sections = "joint_length", set in the example): the PFC sections
-    # of the pairs loaded at the seated start add up to 1.1-1.4 times the joint (measured 1.234,
-    # factor
-    # 0.810); the factor makes them exactly 1, so the initial stiffness is the set k_ini
-    # (measured 5.99 GPa/m, -0.14%; within the 3% asked of the joint).
-    assert 1 / 1.4 < summary["joint_section_scale"] < 1 / 1.1
+    # of the pairs loaded at the seated start add up to more than the joint, a disc row
+    # touching across more than once per diameter; in the geometric closure the pairs within
+    # their reach (0.05 r) of touching count too (measured 1.404 times the joint, factor 0.712;
+    # PFC's incremental closure counts only those touching: 1.234, 0.810). The factor makes
+    # them exactly 1, so the initial stiffness is the set k_ini (measured 5.97 GPa/m, -0.5%;
+    # within the 3% asked of the joint).
+    assert 1 / 1.55 < summary["joint_section_scale"] < 1 / 1.25
     assert summary["joint_area_fraction"] == pytest.approx(1.0, rel=1e-9)
     assert summary["initial_normal_stiffness_pa_per_m"] == pytest.approx(6e9, rel=TOL)
     # The set law itself is still missed, by the pairs that close a gap as the joint loads
-    # (37 contacts across at the start, 52 at 5 MPa): each starts at zero closure and adds its
-    # section, so the curve is stiffer than the law. Measured: the closure is 6.8% (at the
-    # peak) to 11.3% below the set law's, which the rigid-block sum over this joint's pairs
-    # predicts to 1.0%. Asserted as measured, 3-15% below (the 3% asked of the set law is not met,
-    # and is not loosened: the band says the normalised joint is no longer 14-24% off).
+    # (42 contacts across at the start, 52 at 5 MPa): each adds its section as it comes within
+    # reach, so the curve is stiffer than the law. Measured in the geometric closure: the
+    # closure is up to 10.4% below the set law's, which the rigid-block sum over this joint's
+    # pairs predicts to 0.44% (PFC's incremental closure: 6.8-11.3% below, predicted to 1.0%).
+    # Asserted as measured, 3-15% below (the 3% asked of the set law is not met, and is not
+    # loosened: the band says the normalised joint is no longer 14-24% off).
     assert summary["joint_contacts_peak"] > summary["joint_contacts_start"]
     m = s >= COMPARE_FROM * s.max()
     ratio = d[m] / (law_closure(LAW, s[m]) - law_closure(LAW, summary["seated_normal_stress_pa"]))
@@ -287,17 +332,19 @@ def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
     load, _ = _branches(h, 1)
     s, d = load.joint_normal_stress_pa.to_numpy(), load.joint_closure_m.to_numpy()
     # The contacts' k_ini and V_m are fitted so that this joint's rigid-block sum follows the
-    # set hyperbola (its 15 gap pairs that close as it loads included). Measured: micro k_ini
-    # 5.17 GPa/m and V_m 0.420 mm (-14%, +6% from the set 6 GPa/m, 0.397 mm: the softer start
-    # makes up for the pairs that join in, the larger V_m for their stiffening), the fit's own
-    # largest difference 1.29%.
+    # set hyperbola (its gap pairs that close as it loads included). Measured in the geometric
+    # closure: micro k_ini 5.33 GPa/m and V_m 0.419 mm (-11%, +5% from the set 6 GPa/m,
+    # 0.397 mm: the softer start makes up for the pairs that join in, the larger V_m for their
+    # stiffening), the fit's own largest difference 1.61% (incremental: 5.17 GPa/m, 0.420 mm,
+    # 1.29%).
     assert summary["calibrated_joint"] is True
     assert 0.7 * 6e9 < summary["micro_sj_bb_kini_pa_per_m"] < 6e9
     assert 0.397e-3 < summary["micro_sj_bb_vm_m"] < 1.3 * 0.397e-3
     assert abs(summary["calibration_max_deviation_fraction"]) < 0.02
     # The 3% check, met this way: the measured closure is within 3% of the set law's over
-    # the loaded range (measured +1.70% at most: the fit's 1.29% plus the 0.87% by which the
-    # rock's local compression makes the joint more compliant than rigid blocks).
+    # the loaded range (measured +1.66% at most, the rigid-block sum followed to 0.43%;
+    # incremental: +1.70%, the fit's 1.29% plus 0.87% by which the rock's local compression
+    # makes the joint more compliant than rigid blocks).
     m = s >= COMPARE_FROM * s.max()
     ratio = d[m] / (law_closure(LAW, s[m]) - law_closure(LAW, summary["seated_normal_stress_pa"]))
     assert np.abs(ratio - 1).max() < TOL, ratio
@@ -306,7 +353,7 @@ def test_calibrated_random_joint_follows_the_set_law(calibrated_run):
     )
     assert abs(summary["rigid_block_max_deviation_fraction"]) < TOL
     # Below 10% of the peak the calibrated joint is softer than the set law: its initial
-    # stiffness is the micro k_ini's share, not k_ini (measured 5.24 GPa/m).
+    # stiffness is the micro k_ini's share, not k_ini (measured 5.22 GPa/m).
     assert summary["initial_normal_stiffness_pa_per_m"] < 6e9
     assert h.joint_closure_m.max() <= 0.3e-3 and h.engine_max_closure_m.max() <= 0.3e-3
 

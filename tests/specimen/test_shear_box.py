@@ -354,7 +354,16 @@ def test_a_bonded_joint_law_bonds_the_contacts_across():
         update={"method": "cut", "law": PLANAR.law.model_copy(update={"sj_ten": 1e6})}
     )
     js = build_jointed_specimen(packing(width=0.012, height=0.009), MAT, bonded)
-    assert js.joint_bonds == js.contacts_across() > 5
+    # The contacts across whose discs touch; in the geometric closure (the default) the
+    # contacts across also hold unbonded pairs within their reach of touching (0.05 r).
+    c = js.world.contacts()
+    pos, r = js.world.positions, js.world.radii
+    gap = np.hypot(*(pos[c["b"]] - pos[c["a"]]).T) - r[c["a"]] - r[c["b"]]
+    across = js.upper[c["a"]] != js.upper[c["b"]]
+    assert js.joint_bonds == int(np.sum(across & (gap < 0))) > 5
+    assert js.contacts_across() == int(across.sum())
+    reach = 0.05 * np.minimum(r[c["a"]], r[c["b"]])
+    assert np.all(gap[across] < reach[across])
     # Installed: the rock's bonds (the cut then removed those across, without a crack) and the
     # joint's.
     intact, installed = js.world.bond_counts()

@@ -474,6 +474,17 @@ impl PyWorld {
         self.inner.set_joint_reference(joint).map_err(to_py)
     }
 
+    /// The reference positions of joint `joint` ((N, 2) array, m, one row per particle; no rows
+    /// when it has none: `set_joint_reference`).
+    fn joint_reference<'py>(
+        &self,
+        py: Python<'py>,
+        joint: usize,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let r = self.inner.joint_reference(joint).map_err(to_py)?;
+        Ok(pairs_array(py, r))
+    }
+
     /// The section factor of joint `joint` (1 until normalised).
     fn joint_section_scale(&self, joint: usize) -> PyResult<f64> {
         self.inner.joint_section_scale(joint).map_err(to_py)

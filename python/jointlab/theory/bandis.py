@@ -18,7 +18,8 @@ up to the maximum allowed closure d_max < V_m and the joint-wall stiffness k_wal
 
     sigma_n = k_ni d_max / (1 - d_max / V_m) + k_wall (delta - d_max)      (delta > d_max)
 
-(:func:`capped_closure_stress`, :func:`capped_closure_from_stress`). :func:`fit_hyperbola` fits
+(:func:`capped_closure_stress`, :func:`capped_closure_from_stress`; its strain energy per area,
+the integral of sigma_n over the closure, :func:`capped_closure_energy`). :func:`fit_hyperbola` fits
 (k_ni, V_m) to a measured closure curve by Bandis' linearisation delta / sigma = 1/k_ni -
 delta / (k_ni V_m).
 """
@@ -87,6 +88,18 @@ def capped_closure_from_stress(
     s = non_negative(normal_stress, "normal_stress")
     k, v, kw, dm, s_max = _capped(k_ni, v_m, k_wall, d_max)
     return out(np.where(s <= s_max, s * v / (k * v + s), dm + (s - s_max) / kw))
+
+
+def capped_closure_energy(closure, *, k_ni: float, v_m: float, k_wall: float, d_max: float):
+    """Strain energy per area (J/m^2) of the smooth joint's closure law at ``closure`` (m): the
+    integral of :func:`capped_closure_stress` from 0, k_ni V_m^2 (-u - ln(1 - u)) with
+    u = delta / V_m on the hyperbola, then sigma(d_max) e + k_wall e^2 / 2, e = delta - d_max."""
+    d = non_negative(closure, "closure")
+    k, v, kw, dm, s_max = _capped(k_ni, v_m, k_wall, d_max)
+    u = np.minimum(d, dm) / v
+    hyp = k * v * v * (-u - np.log1p(-u))
+    e = np.maximum(d - dm, 0.0)
+    return out(hyp + s_max * e + 0.5 * kw * e * e)
 
 
 def fit_hyperbola(closure, normal_stress, *, start_stress: float = 0.0, iterations: int = 20):

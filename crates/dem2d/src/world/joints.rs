@@ -170,6 +170,16 @@ impl World {
             .ok_or_else(|| Error::invalid("joint", format!("{joint} does not exist")))
     }
 
+    /// The reference positions of joint `joint` (one per particle; empty when it has none:
+    /// `set_joint_reference`).
+    pub fn joint_reference(&self, joint: usize) -> Result<&[[f64; 2]]> {
+        self.joints
+            .list
+            .get(joint)
+            .map(|j| j.reference.as_slice())
+            .ok_or_else(|| Error::invalid("joint", format!("{joint} does not exist")))
+    }
+
     /// Switch joint-side checking on or off for contacts formed from now on.
     pub fn set_joint_side_checking(&mut self, on: bool) {
         self.joints.checking = on;

@@ -18,7 +18,8 @@ the joint's own stress does not, so it is the one the curve, the fits and the fi
 
 The summary compares the first loading branch with the set law (its closure at each stress,
 measured from the seating stress) and with what the specimen's own contacts give for rigid
-blocks (:class:`~jointlab.lab.closure.theory.RigidBlockClosure`), and fits the Barton-Bandis
+blocks (:func:`~jointlab.lab.closure.theory.rigid_block_closure`, for the joint's closure
+mode), and fits the Barton-Bandis
 hyperbola to it.
 """
 
@@ -31,7 +32,12 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from jointlab.lab.closure.joint_gauge import JointGauge, joint_contact_closures, joint_normal_force
-from jointlab.lab.closure.theory import RigidBlockClosure, calibrate_micro_law, law_closure
+from jointlab.lab.closure.theory import (
+    ClosureCurve,
+    calibrate_micro_law,
+    law_closure,
+    rigid_block_closure,
+)
 from jointlab.lab.cracks import crack_summary
 from jointlab.lab.platen.common import (
     LoadingConfig,
@@ -149,7 +155,7 @@ class ClosureRun:
     """What the loading stage gives: the merged history and the state it started from."""
 
     history: PlatenRun
-    expected: RigidBlockClosure
+    expected: ClosureCurve
     start_stress: float
     velocity: float
     start_contacts: int
@@ -172,7 +178,9 @@ def load_closure(
     law, residual = _seat(js, loading, top, bottom, v)
     start_stress = joint_normal_force(w, js.upper) / js.length
     gauge = JointGauge(w, js.polyline, js.upper, loading.gauge_band * (spec.r_min + spec.r_max))
-    expected = RigidBlockClosure(w, js.polyline, js.upper, law, js.length, js.section_scale)
+    expected = rigid_block_closure(
+        w, js.polyline, js.upper, law, js.length, js.section_scale, w.joint_reference(js.joint)
+    )
     start_contacts = len(joint_contact_closures(w, js.upper, law, js.section_scale))
     start_bonds = w.bond_counts()[0]
     d0 = w.wall_displacements.copy()
@@ -250,7 +258,7 @@ def _seat(
         stresses = np.linspace(COMPARE_FROM, 1.0, CALIBRATION_POINTS) * loading.target_stress
         start = joint_normal_force(w, js.upper) / js.length
         args = (w, js.polyline, js.upper, law, js.length, js.section_scale)
-        law, residual = calibrate_micro_law(*args, stresses, start)
+        law, residual = calibrate_micro_law(*args, stresses, start, w.joint_reference(js.joint))
         law.engine_law().define(w, JOINT_LAW)
         # The contacts' forces follow the new law from their closures: seat them again.
         seat_platens(w, top=top, bottom=bottom, area=width, stress=loading.seating_stress, vmax=v)
@@ -351,7 +359,7 @@ def summarize(cfg: ClosureConfig, js: JointedSpecimen, run: ClosureRun) -> dict:
     return out
 
 
-def _tangent(expected: RigidBlockClosure) -> float:
+def _tangent(expected: ClosureCurve) -> float:
     # Central difference over 1 nm: far below any closure, far above round-off of a um.
     return (expected.stress(1e-9) - expected.stress(-1e-9)) / 2e-9
 

@@ -22,6 +22,22 @@ Only where the sections tile the joint (phi = 1, e.g. two aligned rows of equal 
 pair closes a gap does the curve equal the set law. :class:`RigidBlockClosure` evaluates the
 sum for a specimen from the positions and forces at the start of loading; the blocks' own
 deformation is what the closure gauge (:mod:`jointlab.lab.closure.joint_gauge`) removes.
+
+That is PFC's incremental closure (``sj_closure = "incremental"``). In the geometric closure
+(the default; docs/models/smooth_joint.md, "Closure modes") a pair's closure is not counted from
+the moment it touches but is the two blocks' own: its extent overlap along its joint normal
+n_j, g = r_a + r_b - (x_b - x_a) . n_j, less the offset o it had at the joint's reference
+surfaces (a cut joint: the packing as cut), delta = g - o. A rigid approach D then closes every
+pair by n_y D alike, and a pair at a gap carries its share W of A sigma_j(delta) as soon as it
+comes within its reach (0.05 of its smaller radius) beyond touching, W rising smoothly to 1 at
+touching. :class:`GeometricRigidBlockClosure` evaluates
+
+    sigma(D) = (1 / L) sum_i n_y,i W_i(D) A_i sigma_j(delta_i + n_y,i D),
+
+and, for a joint without a reference (shear box genesis: o = 0, the ramp over the lateral window,
+W(s / g), whose force has the gradient terms of docs/models/smooth_joint.md), the vertical
+component of that force. :func:`rigid_block_closure` picks the sum that the law's closure mode
+calls for.
 """
 
 from __future__ import annotations
@@ -32,7 +48,15 @@ import numpy as np
 
 from jointlab.errors import JointlabError
 from jointlab.specimen.joint_config import SmoothJointConfig
-from jointlab.theory.bandis import capped_closure_from_stress, capped_closure_stress
+from jointlab.theory.bandis import (
+    capped_closure_energy,
+    capped_closure_from_stress,
+    capped_closure_stress,
+)
+
+# A referenced pair's reach beyond touching, as a fraction of its smaller radius (the engine's
+# smooth joint, ramp.rs `REACH`).
+REACH = 0.05
 
 
 def _bb(law: SmoothJointConfig) -> dict[str, float]:
@@ -55,6 +79,24 @@ def law_closure(law: SmoothJointConfig, stress) -> np.ndarray:
     return s / law.sj_kn
 
 
+def law_energy(law: SmoothJointConfig, closure) -> np.ndarray:
+    """Strain energy per area (J/m^2) of the set closure law at ``closure`` (m); 0 where open."""
+    d = np.maximum(np.asarray(closure, float), 0.0)
+    if law.barton_bandis:
+        return np.asarray(capped_closure_energy(d, **_bb(law)), float)
+    return 0.5 * law.sj_kn * d * d
+
+
+def _normal(polyline: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Unit normal (pointing up, into the upper block) of the polyline segment over each x,
+    as (M, 2)."""
+    p = np.asarray(polyline, float)
+    seg = np.clip(np.searchsorted(p[:, 0], x) - 1, 0, len(p) - 2)
+    d = p[seg + 1] - p[seg]
+    n = np.column_stack([-d[:, 1], d[:, 0]]) / np.hypot(d[:, 0], d[:, 1])[:, None]
+    return np.where(n[:, 1:2] < 0, -n, n)
+
+
 def _vertical_normal(polyline: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Vertical component of the unit joint normal of the polyline segment over each x."""
     p = np.asarray(polyline, float)
@@ -63,7 +105,44 @@ def _vertical_normal(polyline: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.abs(d[:, 0]) / np.hypot(d[:, 0], d[:, 1])
 
 
-class RigidBlockClosure:
+class ClosureCurve:
+    """A platen stress against block approach curve; :meth:`closure` inverts :meth:`stress`."""
+
+    def stress(self, approach) -> np.ndarray:  # pragma: no cover - each sum defines it
+        raise NotImplementedError
+
+    def _open_approach(self) -> float:
+        """An approach (m, <= 0) at which no pair carries load."""
+        raise NotImplementedError
+
+    def closure(self, stress) -> np.ndarray:
+        """Block approach (m) at platen ``stress`` (Pa): the inverse of :meth:`stress`
+        (bisection; the sum rises monotonically once any pair is loaded)."""
+        s = np.atleast_1d(np.asarray(stress, float))
+        lo = np.full(s.shape, self._open_approach() - 1e-9)
+        hi = np.full(s.shape, 1e-6)
+        for _ in range(200):  # bracket: the wall branch (or a linear law) grows without bound
+            short = self.stress(hi) < s
+            if not short.any():
+                break
+            hi[short] *= 2.0
+        for _ in range(60):  # 2^-60 of the bracket: far below any measured closure
+            mid = 0.5 * (lo + hi)
+            below = self.stress(mid) < s
+            lo = np.where(below, mid, lo)
+            hi = np.where(below, hi, mid)
+        out = 0.5 * (lo + hi)
+        return out if np.ndim(stress) else float(out[0])
+
+    def with_law(self, law: SmoothJointConfig) -> ClosureCurve:
+        """The same pairs, where they stand now, under another closure law (the pairs' current
+        closures, read when this sum was built, stay as they are)."""
+        out = copy.copy(self)
+        out.law = law
+        return out
+
+
+class RigidBlockClosure(ClosureCurve):
     """The closure curve a joint's contacts give when its two blocks approach rigidly.
 
     Built from the world as it is at the start of loading (``section_scale``: the joint's
@@ -129,13 +208,6 @@ class RigidBlockClosure:
         self.loaded = loaded
         self.pairs = np.column_stack([a, b])
 
-    def with_law(self, law: SmoothJointConfig) -> RigidBlockClosure:
-        """The same pairs, where they stand now, under another closure law (the pairs' current
-        closures, read when this sum was built, stay as they are)."""
-        out = copy.copy(self)
-        out.law = law
-        return out
-
     @property
     def area_fraction(self) -> float:
         """phi = sum A_i c_i / L over the pairs in contact at the start."""
@@ -149,24 +221,132 @@ class RigidBlockClosure:
         s = law_stress(self.law, delta) @ (self.area * self.cos) / self.length
         return s if np.ndim(approach) else float(s[0])
 
-    def closure(self, stress) -> np.ndarray:
-        """Block approach (m) at platen ``stress`` (Pa): the inverse of :meth:`stress`
-        (bisection; the sum rises monotonically once any pair is loaded)."""
-        s = np.atleast_1d(np.asarray(stress, float))
-        lo = np.full(s.shape, float(min(self.d_form.min(initial=0.0), 0.0)) - 1e-9)
-        hi = np.full(s.shape, 1e-6)
-        for _ in range(200):  # bracket: the wall branch (or a linear law) grows without bound
-            short = self.stress(hi) < s
-            if not short.any():
-                break
-            hi[short] *= 2.0
-        for _ in range(60):  # 2^-60 of the bracket: far below any measured closure
-            mid = 0.5 * (lo + hi)
-            below = self.stress(mid) < s
-            lo = np.where(below, mid, lo)
-            hi = np.where(below, hi, mid)
-        out = 0.5 * (lo + hi)
-        return out if np.ndim(stress) else float(out[0])
+    def _open_approach(self) -> float:
+        return float(min(self.d_form.min(initial=0.0), 0.0))
+
+
+class GeometricRigidBlockClosure(ClosureCurve):
+    """The closure curve a joint in the geometric closure gives when its two blocks approach
+    rigidly (module docstring): every pair across the joint within reach of the approach, each
+    with its closure now, delta_i = g_i - o_i (o_i from ``reference``, the joint's reference
+    positions, or 0 without them), and its share W_i of its section as the approach brings its
+    discs together. A pure approach slides no pair, so a dilation angle adds nothing.
+    """
+
+    def __init__(
+        self,
+        world,
+        polyline,
+        upper,
+        law: SmoothJointConfig,
+        length: float,
+        section_scale: float = 1.0,
+        reference=None,
+    ):
+        if length <= 0:
+            raise JointlabError(f"joint length must be > 0, got {length}")
+        self.law, self.length = law, float(length)
+        pos, r = world.positions, world.radii
+        up = np.asarray(upper, bool)
+        poly = np.asarray(polyline, float)
+        h = pos[:, 1] - np.interp(pos[:, 0], poly[:, 0], poly[:, 1])
+        # As for the incremental sum: pairs within two largest diameters plus the largest
+        # closure the law allows (ten mean discs for a linear joint) of the joint.
+        reach = law.sj_bb_vm if law.barton_bandis else 10 * float(r.mean())
+        near = np.abs(h) <= 4 * float(r.max()) + reach
+        lo = np.nonzero(near & ~up)[0]
+        hi = np.nonzero(near & up)[0]
+        dx = pos[hi, 0][None, :] - pos[lo, 0][:, None]
+        rs = r[lo][:, None] + r[hi][None, :]
+        il, iu = np.nonzero(np.abs(dx) < rs * (1 + REACH))
+        a, b = lo[il], hi[iu]
+        self.referenced = reference is not None and len(reference) == len(r)
+        n = _normal(poly, 0.5 * (pos[a, 0] + pos[b, 0]))
+        self.rs = r[a] + r[b]
+        self.dx = pos[b, 0] - pos[a, 0]
+        self.dy = pos[b, 1] - pos[a, 1]
+        self.n = n
+        g0 = self.rs - (self.dx * n[:, 0] + self.dy * n[:, 1])
+        offset = np.zeros(a.size)
+        if self.referenced:
+            ref = np.asarray(reference, float)
+            d_ref = ref[b] - ref[a]
+            offset = np.maximum(0.0, self.rs - (d_ref[:, 0] * n[:, 0] + d_ref[:, 1] * n[:, 1]))
+        self.delta0 = g0 - offset
+        self.g0 = g0
+        self.reach = REACH * np.minimum(r[a], r[b])
+        self.area = section_scale * 2 * law.sj_rmul * np.minimum(r[a], r[b])
+        self.pairs = np.column_stack([a, b])
+
+    def _share(self, approach: np.ndarray):
+        """Per approach (rows) and pair (columns): the closure, and the vertical force each pair
+        carries per unit of A sigma_j and per unit of A e_j (e_j the law's energy per area)."""
+        d = approach[:, None]
+        ny = self.n[None, :, 1]
+        delta = self.delta0[None, :] + ny * d
+        dy = self.dy[None, :] - d
+        dist = np.hypot(self.dx[None, :], dy)
+        s = self.rs[None, :] - dist
+        if self.referenced:
+            u = 1.0 + s / self.reach[None, :]
+            on = (u > 0) & (delta > 0)
+            w = _smoothstep(u)[0]
+            return delta, np.where(on, w * ny, 0.0), 0.0
+        g = self.g0[None, :] + ny * d
+        on = (s > 0) & (delta > 0) & (g > 0)
+        u = np.where(on, s / np.where(g > 0, g, 1.0), 0.0)
+        w, dw = _smoothstep(u)
+        # F_b = A [W sigma - e W' s / g^2] n_j + A [e W' / g] n, n = (x_b - x_a) / d.
+        g_safe = np.where(on, g, 1.0)
+        per_e = -dw * s / g_safe**2 * ny + dw / g_safe * dy / np.where(on, dist, 1.0)
+        return delta, np.where(on, w * ny, 0.0), np.where(on, per_e, 0.0)
+
+    def stress(self, approach) -> np.ndarray:
+        """Platen stress (Pa) at block approach ``approach`` (m, from the start)."""
+        d = np.atleast_1d(np.asarray(approach, float))
+        delta, per_sigma, per_e = self._share(d)
+        force = per_sigma * law_stress(self.law, delta) + per_e * law_energy(self.law, delta)
+        s = force @ self.area / self.length
+        return s if np.ndim(approach) else float(s[0])
+
+    @property
+    def area_fraction(self) -> float:
+        """phi = sum A_i n_y,i / L over the pairs carrying load at the start, or about to: closed
+        (delta >= 0) and touching, or within their reach where referenced (the pairs the
+        engine's section normalisation counts, `World.normalize_joint_sections`)."""
+        s = self.rs - np.hypot(self.dx, self.dy)
+        within = s > -self.reach if self.referenced else s >= 0
+        m = (self.delta0 >= 0) & within
+        return float((self.area[m] * self.n[m, 1]).sum() / self.length)
+
+    def _open_approach(self) -> float:
+        return -float(self.rs.max(initial=0.0))
+
+
+def _smoothstep(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """W(u) = u^2 (3 - 2 u) on [0, 1] (0 below, 1 above) and its derivative."""
+    c = np.clip(u, 0.0, 1.0)
+    return c * c * (3 - 2 * c), 6 * c * (1 - c)
+
+
+def rigid_block_closure(
+    world,
+    polyline,
+    upper,
+    law: SmoothJointConfig,
+    length: float,
+    section_scale: float = 1.0,
+    reference=None,
+) -> ClosureCurve:
+    """The rigid-block sum for the law's closure mode: :class:`GeometricRigidBlockClosure` in
+    the geometric closure (``reference``: the joint's reference positions, ``World.
+    joint_reference``; none or empty for a joint without them), :class:`RigidBlockClosure` in
+    PFC's incremental one."""
+    if law.sj_closure == "geometric":
+        return GeometricRigidBlockClosure(
+            world, polyline, upper, law, length, section_scale, reference
+        )
+    return RigidBlockClosure(world, polyline, upper, law, length, section_scale)
 
 
 # Gauss-Newton on the logarithms of the micro k_ini and V_m: a step in each of 1e-4 (0.01%)
@@ -187,13 +367,15 @@ def calibrate_micro_law(
     section_scale: float,
     stresses,
     start_stress: float,
+    reference=None,
 ) -> tuple[SmoothJointConfig, np.ndarray]:
     """The micro Barton-Bandis parameters that make this joint follow the set law as a whole.
 
     ``law``'s k_ini and V_m are taken as the joint's macroscopic closure curve (the set law, its
     closure counted from ``start_stress``, the seated state). The contacts' own k_ini and V_m
-    are chosen so that the rigid-block sum over this joint's pairs (:class:`RigidBlockClosure`:
-    the pairs loaded now and those the approach brings into contact) has the set law's closure
+    are chosen so that the rigid-block sum over this joint's pairs (:func:`rigid_block_closure`
+    for the law's closure mode, ``reference`` the joint's reference positions: the pairs loaded
+    now and those the approach brings into contact) has the set law's closure
     at ``stresses`` (Pa), in the minimax sense of the relative closure difference (Lawson's
     weighted least squares);
     ``sj_bb_kwall`` and ``sj_bb_dmax`` (per contact) stay as set. Returns the micro law and the
@@ -215,7 +397,7 @@ def calibrate_micro_law(
 
     # The pairs, and the closures the seated ones carry (read through the set law that gave
     # them their forces), are found once; each trial law only changes what they carry.
-    pairs = RigidBlockClosure(world, polyline, upper, law, length, section_scale)
+    pairs = rigid_block_closure(world, polyline, upper, law, length, section_scale, reference)
 
     def residual(p: np.ndarray) -> np.ndarray:
         return pairs.with_law(micro(p)).closure(s) / want - 1.0
