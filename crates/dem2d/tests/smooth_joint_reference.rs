@@ -160,6 +160,22 @@ fn a_reference_for_a_missing_joint_is_refused() {
     let mut w = world(true, 0.0, Y_B, false);
     let err = w.set_joint_reference(3).unwrap_err().to_string();
     assert!(err.contains("3 does not exist"), "{err}");
+    let err = w.joint_reference(3).unwrap_err().to_string();
+    assert!(err.contains("3 does not exist"), "{err}");
+}
+
+#[test]
+fn the_reference_positions_are_the_particles_as_referenced() {
+    let mut w = world(true, 0.0, Y_B, false);
+    assert!(w.joint_reference(0).unwrap().is_empty());
+    w.set_joint_reference(0).unwrap();
+    let before: Vec<[f64; 2]> = w.joint_reference(0).unwrap().to_vec();
+    let p = w.particles();
+    let now: Vec<[f64; 2]> = p.x.iter().zip(&p.y).map(|(&x, &y)| [x, y]).collect();
+    assert_eq!(before, now);
+    // Moving a disc afterwards leaves the reference where it was.
+    put_b(&mut w, 1e-4, Y_B);
+    assert_eq!(w.joint_reference(0).unwrap(), before.as_slice());
 }
 
 // Dilation through the joint's slip. psi = atan(0.5), mu = 0.5, ks A = 1e8 N/m. b is pressed
