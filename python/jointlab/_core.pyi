@@ -173,6 +173,12 @@ class World:
         Remove a servo (the later ones' indices move down by one); its walls keep their last
         velocity, so set it to zero to hold them.
         """
+    def set_servo_integral_gain(self, servo: builtins.int, beta: builtins.float) -> None:
+        r"""
+        Set a servo's integral gain beta (0 <= beta < 1; 0, the default, is PFC's proportional
+        servo): it then also carries a velocity I += beta v_p each step, which removes the
+        standing error of a steady dilation (docs/engine.md, "Walls and servos").
+        """
     def reset_servo_reference(self, servo: builtins.int) -> None:
         r"""
         Make the walls' current position the reference of delta_n (e.g. when shearing starts).

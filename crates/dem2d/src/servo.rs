@@ -6,6 +6,17 @@
 //! and alpha ~ 0.5 for stability. With this gain the stress error shrinks by the factor
 //! (1 - alpha) per step when the specimen responds like its contact springs.
 //!
+//! Integral action (off unless set, `set_integral_gain`): the proportional servo needs a standing
+//! error to move its walls at all, err = v k_sum dt / (alpha A), so a joint that dilates at a
+//! steady rate is held off its target by that much (measured: +1.3% of sigma_n on a 20 deg
+//! saw-tooth under CNL). With gain beta the servo also carries the velocity I, I += beta v_p
+//! each step (v_p = G err, the proportional part), and moves its walls at v_p + I: in steady
+//! dilation I takes over the velocity and the error goes to 0. Treating the specimen as a spring
+//! of stiffness k_eff behind the walls' contacts (r = k_eff / k_sum <= 1), the error then obeys
+//! e'' + r alpha e' + r alpha beta e = 0 (per step), damped at zeta = sqrt(r alpha / beta) / 2:
+//! beta well below r alpha keeps the loop overdamped. I is clipped to +-v_max and cleared while
+//! no wall contact carries load.
+//!
 //! Normal boundary conditions: CNL keeps sigma_target = sigma_n0; CNS (the CNS roughness study's
 //! eq. 16, after Indraratna et al. 2015) sets sigma_target = sigma_n0 + k_cns delta_n with delta_n
 //! the dilation-positive displacement of the walls (against the servo direction) since the
@@ -45,6 +56,11 @@ pub struct Servo {
     pub measured: f64,
     pub target: f64,
     pub velocity: f64,
+    /// Integral gain beta (0: off; see the module header) and the integral velocity I (m/s).
+    #[serde(default)]
+    pub integral_gain: f64,
+    #[serde(default)]
+    pub integral: f64,
 }
 
 impl Servo {
@@ -108,7 +124,25 @@ impl Servo {
             measured: 0.0,
             target,
             velocity: 0.0,
+            integral_gain: 0.0,
+            integral: 0.0,
         })
+    }
+
+    /// Set the integral gain beta (>= 0 and < 1; 0 switches integral action off and clears it).
+    pub fn set_integral_gain(&mut self, beta: f64) -> Result<()> {
+        non_negative("servo.integral_gain", beta)?;
+        if beta >= 1.0 {
+            return Err(Error::invalid(
+                "servo.integral_gain",
+                format!("{beta} must be < 1 for stability"),
+            ));
+        }
+        self.integral_gain = beta;
+        if beta == 0.0 {
+            self.integral = 0.0;
+        }
+        Ok(())
     }
 
     /// Dilation-positive normal displacement since the reference (m), now.
@@ -141,11 +175,19 @@ impl Servo {
         }
         let err = self.target - self.measured;
         let v = if ksum > 0.0 {
-            self.gain * self.area / (ksum * dt) * err
-        } else if err > 0.0 {
-            self.vmax // nothing touches yet: approach at full speed
+            let vp = self.gain * self.area / (ksum * dt) * err;
+            if self.integral_gain > 0.0 {
+                self.integral =
+                    (self.integral + self.integral_gain * vp).clamp(-self.vmax, self.vmax);
+            }
+            vp + self.integral
         } else {
-            0.0
+            self.integral = 0.0;
+            if err > 0.0 {
+                self.vmax // nothing touches yet: approach at full speed
+            } else {
+                0.0
+            }
         };
         let v = v.clamp(-self.vmax, self.vmax);
         self.velocity = v;
@@ -162,5 +204,78 @@ impl Servo {
         if self.enabled {
             self.displacement += self.velocity * dt;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wall pressing a spring of stiffness K (N/m per m of thickness) whose far end pushes
+    /// towards the wall at the dilation velocity VD: the specimen a steadily dilating joint is
+    /// to the servo. The wall's
+    /// contacts are the spring, so k_sum = K (r = 1). Returns the stress error (target minus
+    /// measured, Pa) after `steps` steps.
+    fn follow_dilation(beta: f64, steps: usize) -> f64 {
+        const K: f64 = 1e9;
+        const AREA: f64 = 0.01;
+        const DT: f64 = 1e-7;
+        const VD: f64 = 1e-3;
+        const TARGET: f64 = 1e6;
+        let mut walls = vec![Wall::new([0.0, 0.0], [AREA, 0.0], [0.0; 2], 0, 0).unwrap()];
+        let mut s = Servo::new(
+            vec![0],
+            1,
+            [0.0, -1.0],
+            AREA,
+            TARGET,
+            NormalMode::Cnl,
+            0.5,
+            1.0,
+        )
+        .unwrap();
+        s.set_integral_gain(beta).unwrap();
+        // Spring compression: the wall's travel along the servo direction plus the dilation,
+        // starting at the target's.
+        let mut squeeze = TARGET * AREA / K;
+        for _ in 0..steps {
+            walls[0].force = [0.0, K * squeeze]; // the spring pushes the wall up
+            walls[0].stiffness_sum = K;
+            s.update(&mut walls, DT);
+            s.advance(DT);
+            squeeze += (s.velocity + VD) * DT;
+        }
+        walls[0].force = [0.0, K * squeeze];
+        s.update(&mut walls, DT);
+        s.target - s.measured
+    }
+
+    #[test]
+    fn a_proportional_servo_lags_a_dilation_and_the_integral_removes_it() {
+        // Proportional only: the wall must retreat at VD, so v = G err = -VD with
+        // G = alpha A / (K dt): err = -VD K dt / (alpha A) = -1e-3 1e9 1e-7 / (0.5 0.01) = -20 Pa,
+        // the measured stress above the target (the steady state, reached as (1 - alpha)^n:
+        // round-off after 2000 steps).
+        let lag = follow_dilation(0.0, 2000);
+        assert!((lag + 20.0).abs() < 1e-6, "{lag}");
+        // With beta = 0.01 (r alpha / beta = 50: overdamped, the slow root ~beta per step) the
+        // integral carries the velocity and the error decays as ~(1 - beta)^n: below 1e-9 of
+        // the lag after 5000 steps (e^-50 ~ 2e-22, round-off aside).
+        let held = follow_dilation(0.01, 5000);
+        assert!(held.abs() < 1e-9 * 20.0, "{held}");
+    }
+
+    #[test]
+    fn a_bad_integral_gain_is_refused() {
+        let mut s =
+            Servo::new(vec![0], 1, [0.0, -1.0], 1.0, 1.0, NormalMode::Cnl, 0.5, 1.0).unwrap();
+        for bad in [-0.1, 1.0, f64::NAN, f64::INFINITY] {
+            let err = s.set_integral_gain(bad).unwrap_err().to_string();
+            assert!(err.contains("servo.integral_gain"), "{err}");
+        }
+        s.set_integral_gain(0.2).unwrap();
+        s.integral = 0.5;
+        s.set_integral_gain(0.0).unwrap();
+        assert_eq!(s.integral, 0.0);
     }
 }

@@ -217,6 +217,15 @@ impl PyWorld {
         self.inner.remove_servo(servo).map(|_| ()).map_err(to_py)
     }
 
+    /// Set a servo's integral gain beta (0 <= beta < 1; 0, the default, is PFC's proportional
+    /// servo): it then also carries a velocity I += beta v_p each step, which removes the
+    /// standing error of a steady dilation (docs/engine.md, "Walls and servos").
+    fn set_servo_integral_gain(&mut self, servo: usize, beta: f64) -> PyResult<()> {
+        self.inner
+            .set_servo_integral_gain(servo, beta)
+            .map_err(to_py)
+    }
+
     /// Make the walls' current position the reference of delta_n (e.g. when shearing starts).
     fn reset_servo_reference(&mut self, servo: usize) -> PyResult<()> {
         self.inner.reset_servo_reference(servo).map_err(to_py)

@@ -168,6 +168,12 @@ impl World {
         Ok(())
     }
 
+    /// Set servo `i`'s integral gain (`Servo::set_integral_gain`; 0, the default, is PFC's
+    /// proportional servo).
+    pub fn set_servo_integral_gain(&mut self, i: usize, beta: f64) -> Result<()> {
+        self.servo_mut(i)?.set_integral_gain(beta)
+    }
+
     /// Make servo `i`'s walls' current position the reference of its delta_n.
     pub fn reset_servo_reference(&mut self, i: usize) -> Result<()> {
         self.servo_mut(i)?.reset_reference();

@@ -65,6 +65,8 @@ class ShearBox:
     gain: float
     vmax: float
     area: float
+    # The shearing servos' integral gain (NormalConfig.servo_integral_gain).
+    integral_gain: float = 0.0
     # x displacement of the moving half's first wall when shearing started.
     x0: float = 0.0
     # The outer boundary (m): the lateral walls' top, and how far outside the box's lines the
@@ -90,10 +92,10 @@ class ShearBox:
             world.set_wall_velocity(w, (float(velocity), vy))
         for s in self.servos:
             world.set_servo_enabled(s, False)
-        self.servos = [self._servo(world, t, self.k_cns) for t in self.tops]
+        self.servos = [self._servo(world, t, self.k_cns, self.integral_gain) for t in self.tops]
 
-    def _servo(self, world, top: int, k_cns: float | None) -> int:
-        return world.add_servo(
+    def _servo(self, world, top: int, k_cns: float | None, integral: float = 0.0) -> int:
+        s = world.add_servo(
             [top],
             (0.0, -1.0),
             self.normal_stress,
@@ -102,6 +104,9 @@ class ShearBox:
             vmax=self.vmax,
             k_cns=k_cns,
         )
+        if integral > 0:
+            world.set_servo_integral_gain(s, integral)
+        return s
 
     def shear_displacement(self, world) -> float:
         """How far the moving half has gone along x since shearing started (m)."""
@@ -168,6 +173,7 @@ def build_shear_box(
     servo_gain: float,
     servo_vmax: float,
     gap: float,
+    servo_integral_gain: float = 0.0,
 ) -> ShearBox:
     """Replace the specimen's four genesis walls by the shear box and put the normal servo on
     the top. The servo holds its target from now on (consolidation)."""
@@ -229,6 +235,7 @@ def build_shear_box(
         gain=servo_gain,
         vmax=servo_vmax,
         area=area,
+        integral_gain=servo_integral_gain,
         top_y=top_y,
         margin=m,
         outer=outer,

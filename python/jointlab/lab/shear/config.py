@@ -54,6 +54,11 @@ class NormalConfig(StrictModel):
     # Servo gain alpha (docs/engine.md, "Walls and servos"); 0.5 halves the error per step on a
     # stiff block.
     servo_gain: float = Field(default=0.5, gt=0, lt=1)
+    # Integral gain beta of the shearing servo (docs/engine.md, "Walls and servos"): it removes
+    # the standing error a proportional servo needs to follow a dilating joint (measured on the
+    # validation suite's quick 20 deg saw-tooth under CNL: 2.6% of sigma_n with 0, 0.47% with
+    # 1e-3, 0.18% with 1e-2); 0 is PFC's proportional servo.
+    servo_integral_gain: float = Field(default=1e-2, ge=0, lt=1)
     # Consolidation ends when the normal stress is within this fraction of its target and the
     # specimen is in equilibrium (mean unbalanced force / mean contact force below
     # consolidation_ratio).

@@ -200,6 +200,7 @@ def _setup(cfg: ShearConfig, base_dir: Path | None, progress) -> tuple:
         servo_gain=cfg.normal.servo_gain,
         servo_vmax=max(SERVO_VMAX_FACTOR * d_mean, 2 * cfg.velocity()),
         gap=2 * js.specimen.r_max if cfg.box.gap is None else cfg.box.gap,
+        servo_integral_gain=cfg.normal.servo_integral_gain,
     )
     radius = cfg.circle_radius()
     centres = circle_centres(js, cfg.shearing.circles, radius)
