@@ -2,7 +2,7 @@
 //! shear increments, bond failure, Coulomb slip with dilation, and the energy a break releases.
 
 use super::closure::extent_overlap;
-use super::ramp::{ramp, ramp_kept, ramp_reach, FULL, RAMP_STIFFNESS, REACH};
+use super::ramp::{ramp, ramp_kept, ramp_reach, FULL, RAMP_STIFFNESS, REACH, REACH_STIFFNESS};
 use super::{SmoothJointLaw, SmoothJointState};
 use crate::contact::interface::{ContactLaw, CrackMode, FailureInfo, Geometry, LawOutput, Pair};
 
@@ -250,15 +250,24 @@ impl ContactLaw for SmoothJointLaw {
         let ks = self.sj_ks * s.area;
         if self.geometric && !s.bonded {
             // Any unbonded geometric contact may enter its creation ramp before the next rebuild;
-            // its stiffness there is 3 k A (delta / g)^2 (at least the closure's own k A). A
-            // referenced pair's ramp runs over its reach, REACH min(r_a, r_b), in place of g: the
-            // smaller radius taken as A / (4 sj_rmul), half of what its section says with the
-            // joint's factor 1, so that a factor up to 2 still errs on the stiff side.
-            let g = if s.ref_lateral.is_finite() {
-                REACH * s.area / (4.0 * self.sj_rmul)
-            } else {
-                s.geo as f64
-            };
+            // its stiffness there is 3 k A (delta / g)^2 (at least the closure's own k A).
+            if s.ref_lateral.is_finite() {
+                // A referenced pair's force W A sigma(delta) along n_j changes with position by
+                // A [W' sigma / reach + W k_t] at most (|d s / dx|, |d delta / dx| <= 1), with
+                // W' <= 3/2 and sigma <= k delta: k A (1 + 1.5 delta / reach) (`REACH_STIFFNESS`).
+                // The reach, REACH min(r_a, r_b), with the smaller radius taken as
+                // A / (4 sj_rmul), half of what its section says with the joint's factor 1, so
+                // that a factor up to 2 still errs on the stiff side.
+                let reach = REACH * s.area / (4.0 * self.sj_rmul);
+                let ratio = if reach > 0.0 {
+                    (s.delta / reach).max(1.0)
+                } else {
+                    1.0
+                };
+                let k = (1.0 + REACH_STIFFNESS * ratio) * self.closure.max_tangent();
+                return (k * s.area + ks, ks);
+            }
+            let g = s.geo as f64;
             let ratio = if g > 0.0 { (s.delta / g).max(1.0) } else { 1.0 };
             let k = RAMP_STIFFNESS * ratio * ratio * self.closure.max_tangent();
             return (k * s.area + ks, ks);

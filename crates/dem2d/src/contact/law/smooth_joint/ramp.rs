@@ -120,6 +120,15 @@ pub(super) const FULL: Ramp = Ramp {
 /// radius ratios up to 4.
 pub(super) const REACH: f64 = 0.05;
 
+/// The largest slope of a referenced pair's ramp, max W'(u) = 3/2 at u = 1/2: its force
+/// W A sigma(delta) grows by at most (3/2) A sigma / reach per unit of approach on top of the
+/// closure's own tangent, so its stiffness is at most k A (1 + 1.5 delta / reach) (k the
+/// closure's stiffest tangent), which the time step allows for. Linear in delta / reach, where
+/// the potential's ramp is quadratic in delta / g (`RAMP_STIFFNESS`): the reach's force is not
+/// that potential's gradient. (Bounding it by the quadratic form as well halved the demo's time
+/// step, 1.18e-7 to 5.2e-8 s, for nothing.)
+pub(super) const REACH_STIFFNESS: f64 = 1.5;
+
 /// The ramp of a referenced pair at overlap `s` (negative: a gap) within its reach `reach`:
 /// u = 1 + s / reach, so W rises from 0 where the gap is the reach to 1 where the discs touch.
 /// A pair of a packing that touches across a cut carries its whole section from the start; the
