@@ -29,13 +29,14 @@ def run(tmp_path, name, **sizes):
         specimen={"width": "30 mm", "height": "20 mm", "r_min": "0.4 mm", "r_max": "0.48 mm"},
         joint={
             "method": "shear_box",
-            # The incremental closure, explicitly: the check and its measured numbers were
-            # made in it, and its contact trend is that mode's closing (contact_fluctuation).
+            # PFC's formulation, explicitly (the incremental closure, unloaded contacts): the
+            # check and its measured numbers were made in it, and its contact trend is that
+            # closure's closing (contact_fluctuation).
             "law": {
                 "sj_kn": "20 GPa/m",
                 "sj_ks": "8 GPa/m",
                 "sj_fric": 0.5,
-                "sj_closure": "incremental",
+                "sj_formulation": "pfc",
             },
             **sizes,
         },

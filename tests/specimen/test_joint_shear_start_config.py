@@ -1,6 +1,7 @@
-"""The smooth joint's mobilised start in the config (``joint.law.sj_shear_start``): the default
-keeps the engine's parameters as they were, "mobilised" maps to the engine's ``sj_mob = True``, and
-bad values are errors naming the field."""
+"""The smooth joint's mobilised start in the config (``joint.law.sj_shear_start``): "unloaded"
+(PFC's) keeps the engine's parameters as they were, "mobilised" (the default where sj_ks > 0:
+tests/specimen/test_joint_closure_config.py) maps to the engine's ``sj_mob = True``, and bad values
+are errors naming the field."""
 
 import numpy as np
 import pydantic
@@ -12,9 +13,8 @@ from jointlab.specimen.joint_config import SmoothJointConfig
 LAW = {"sj_kn": "11.6 GPa/m", "sj_ks": "4.5 GPa/m", "sj_fric": 0.7}
 
 
-def test_default_is_unloaded_and_passes_the_flag_off():
-    law = SmoothJointConfig(**LAW)
-    assert law.sj_shear_start == "unloaded"
+def test_unloaded_passes_the_flag_off():
+    law = SmoothJointConfig(**LAW, sj_shear_start="unloaded")
     assert law.engine_law().engine_params()["sj_mob"] is False
 
 

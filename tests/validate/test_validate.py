@@ -76,11 +76,12 @@ def test_case_table_has_every_group_and_no_smooth_joint_option():
     names = [run.name for run in lab]
     assert len(names) == len(set(names))
     assert {c.run for c in checks} <= set(names)
-    options = ("sj_closure", "sj_shear_start", "sj_sections")
-    defaults = tuple(SmoothJointConfig.model_fields[k].default for k in options)
+    options = {"sj_formulation", "sj_closure", "sj_shear_start", "sj_sections"}
     for run in lab:  # the defaults: no run sets a smooth-joint option
         law = run.config.joint.law
-        assert tuple(getattr(law, k) for k in options) == defaults, run.name
+        # JSON mode: angles keep their unit (a plain dump's radians would read as degrees).
+        bare = law.model_dump(mode="json", exclude=options)
+        assert SmoothJointConfig(**bare) == law, run.name
 
 
 def fake_run(run: r.LabRun, folder, threads, progress):

@@ -14,7 +14,7 @@ for shear box genesis with non-unified sizes, ``[joint.upper]`` / ``[joint.lower
     sj_kn = "11.6 GPa/m"
     sj_ks = "4.5 GPa/m"
     sj_fric = 0.7
-    sj_closure = "geometric"      # the default; "incremental" is PFC's
+    # sj_formulation = "pfc"     # PFC's smooth joint (incremental closure, unloaded start)
     [joint.upper]                 # radius range of the block above (default: the packing's)
     r_min = "0.3 mm"
     r_max = "0.75 mm"
@@ -26,6 +26,7 @@ import math
 from pathlib import Path
 from typing import Literal
 
+import pydantic
 from pydantic import Field, model_validator
 
 from jointlab.config import FrozenModel
@@ -33,6 +34,8 @@ from jointlab.laws import SmoothJointLaw
 from jointlab.profiles import Profile
 from jointlab.specimen.config import MaterialConfig
 from jointlab.units import Angle, Length, StiffnessPerArea, Stress
+
+_STIFFNESS = pydantic.TypeAdapter(StiffnessPerArea)
 
 
 class SmoothJointConfig(FrozenModel):
@@ -43,21 +46,29 @@ class SmoothJointConfig(FrozenModel):
     ``sj_bb_kini``, ``sj_bb_vm``, ``sj_bb_kwall``, ``sj_bb_dmax``; the improved shear box genesis
     study's Table 4: 6 GPa/m, 0.397 mm, 100 GPa/m, 0.3 mm).
 
-    ``sj_closure``: ``"geometric"`` (default) takes the closure from the two discs' positions
-    along the joint normal, so the blocks act as two surfaces whatever contacts come and go: in
-    shear box genesis the overlap of the discs' extents, in a cut specimen the discs' approach
-    since the cut (the packing as cut is the joint's reference; engine ``sj_geom = True``).
-    ``"incremental"`` is PFC's formulation, kept bit for bit for users who must reproduce PFC
-    numbers: it accumulates the closure from the moment two discs touch, so a pair that meets
-    sideways while the blocks interpenetrate starts unloaded and a sliding joint sinks contact
-    after contact. docs/models/smooth_joint.md ("Closure modes", "Reference surfaces") has the
-    lab numbers of both and the physical argument.
+    ``sj_formulation``: ``"jointlab"`` (default) or ``"pfc"``: the defaults of the next two
+    options. ``"pfc"`` is PFC's smooth joint, kept bit for bit for users who must reproduce PFC
+    numbers (the incremental closure, every new contact unloaded); ``"jointlab"`` is the
+    geometric closure with the mobilised start, the formulation in which a joint's closure and
+    its shear state belong to the two blocks, not to the pairs of discs that happen to touch
+    (docs/models/smooth_joint.md, "Default formulation", has the argument and the numbers of
+    both). Either option may still be set on its own.
 
-    ``sj_shear_start``: ``"unloaded"`` (default, PFC's) starts every new contact with no shear
-    force; ``"mobilised"`` keeps a young contact's shear force at least at the joint's mean
-    mobilisation times its friction limit while its normal force grows (engine ``sj_mob = True``;
-    docs/models/smooth_joint.md, "Mobilised start"): a sliding joint whose contacts die before
-    they are mobilised (a soft ``sj_ks``) then slides at ``sj_fric`` sigma_n. Needs ``sj_ks > 0``.
+    ``sj_closure``: ``"geometric"`` takes the closure from the two discs' positions along the
+    joint normal, so the blocks act as two surfaces whatever contacts come and go: in shear box
+    genesis the overlap of the discs' extents, in a cut specimen the discs' approach since the
+    cut (the packing as cut is the joint's reference; engine ``sj_geom = True``).
+    ``"incremental"`` (PFC's) accumulates the closure from the moment two discs touch, so a pair
+    that meets sideways while the blocks interpenetrate starts unloaded and a sliding joint
+    sinks contact after contact.
+
+    ``sj_shear_start``: ``"mobilised"`` keeps a young contact's shear force at least at the
+    joint's mean mobilisation times its friction limit while its normal force grows (engine
+    ``sj_mob = True``; docs/models/smooth_joint.md, "Mobilised start"): a sliding joint whose
+    contacts part before they are mobilised (a soft ``sj_ks``, a high normal stress) still
+    slides at ``sj_fric`` sigma_n. Needs ``sj_ks > 0`` (the default is ``"unloaded"`` where
+    ``sj_ks`` is 0: there is no shear force to mobilise). ``"unloaded"`` (PFC's) starts every new
+    contact with no shear force.
 
     ``sj_sections``: ``"joint_length"`` scales every contact's section 2 sj_rmul
     min(r1, r2) by one factor per joint, set when the lab test has seated (closure) or
@@ -82,9 +93,27 @@ class SmoothJointConfig(FrozenModel):
     sj_bb_vm: Length | None = Field(default=None, gt=0)
     sj_bb_kwall: StiffnessPerArea | None = Field(default=None, gt=0)
     sj_bb_dmax: Length | None = Field(default=None, gt=0)
+    sj_formulation: Literal["jointlab", "pfc"] = "jointlab"
+    # Defaults: sj_formulation's choice (filled in below, before validation).
     sj_closure: Literal["incremental", "geometric"] = "geometric"
     sj_sections: Literal["joint_length", "disc"] = "disc"
     sj_shear_start: Literal["unloaded", "mobilised"] = "unloaded"
+
+    @model_validator(mode="before")
+    @classmethod
+    def _formulation_defaults(cls, data):
+        if not isinstance(data, dict):
+            return data
+        pfc = data.get("sj_formulation") == "pfc"
+        data = dict(data)
+        data.setdefault("sj_closure", "incremental" if pfc else "geometric")
+        if "sj_shear_start" not in data and not pfc:
+            try:
+                ks = _STIFFNESS.validate_python(data.get("sj_ks"))
+            except pydantic.ValidationError:
+                ks = 0.0  # the field's own check names it
+            data["sj_shear_start"] = "mobilised" if ks > 0 else "unloaded"
+        return data
 
     @model_validator(mode="after")
     def _normal_stiffness(self) -> SmoothJointConfig:
