@@ -73,7 +73,11 @@ def test_non_unified_sizes_steady_the_contacts_across(tmp_path):
 
 
 def mortar_run(tmp_path, name, checking: bool):
-    summary = run_shear(mortar_config(checking=checking), tmp_path / name, progress=False)
+    # PFC's unloaded start, explicitly: the side-checking contrast and its numbers below were
+    # measured with it. The same joint with the default mobilised start slides at mu sigma_n
+    # (tests/lab/test_shear_mobilised.py); side checking is what these runs are about.
+    cfg = mortar_config({"sj_shear_start": "unloaded"}, checking=checking)
+    summary = run_shear(cfg, tmp_path / name, progress=False)
     return summary, pd.read_csv(tmp_path / name / "history.csv"), tmp_path / name
 
 

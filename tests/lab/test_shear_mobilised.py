@@ -1,7 +1,8 @@
-"""The smooth joint's mobilised start (``sj_shear_start = "mobilised"``, docs/shear.md "Known
-limits"): the improved shear box genesis study's planar mortar joint of test_shear_joint.py at
-7 MPa, whose contacts part before they are mobilised without it (tau 0.45-0.74 mu sigma_n),
-slides at mu sigma_n with it, still without interlocking."""
+"""The smooth joint's mobilised start (``sj_shear_start = "mobilised"``, the default where
+sj_ks > 0; docs/shear.md "Known limits"): the improved shear box genesis study's planar mortar
+joint of test_shear_joint.py at 7 MPa, whose contacts part before they are mobilised without it
+(tau 0.45-0.74 mu sigma_n; test_shear_joint.py runs it so), slides at mu sigma_n with it, still
+without interlocking."""
 
 import pandas as pd
 import pytest
@@ -15,7 +16,7 @@ pytestmark = pytest.mark.validation  # an 11 mm shear of 560 discs
 @pytest.fixture(scope="module")
 def mobilised(tmp_path_factory):
     out = tmp_path_factory.mktemp("mobilised") / "run"
-    cfg = mortar_config({"sj_shear_start": "mobilised"})
+    cfg = mortar_config()  # the defaults: the geometric closure, the mobilised start
     summary = run_shear(cfg, out, progress=False)
     return summary, pd.read_csv(out / "history.csv")
 

@@ -12,8 +12,8 @@ use crate::error::{Error, Result};
 const MAGIC: &[u8; 8] = b"DEM2DCKP";
 /// Bump whenever the serialized layout of [`World`], or the meaning of a stored field, changes
 /// (7: the laws hold their angles in radians; 8: joints keep a reference, smooth-joint contacts
-/// their offset and lateral place there).
-pub const FORMAT_VERSION: u32 = 8;
+/// their offset and lateral place there; 9: servos carry an integral gain and velocity).
+pub const FORMAT_VERSION: u32 = 9;
 
 fn ckpt_err(path: &Path, reason: impl std::fmt::Display) -> Error {
     Error::Checkpoint {
