@@ -105,6 +105,22 @@ def _vertical_normal(polyline: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.abs(d[:, 0]) / np.hypot(d[:, 0], d[:, 1])
 
 
+def _near_joint(world, polyline, upper, law: SmoothJointConfig, length: float):
+    """The discs a rigid approach can bring into contact across the joint: those within two
+    largest diameters plus the largest closure the law allows before its wall (or ten times the
+    mean disc for a linear joint) of it. Returns positions, radii, the polyline, the lower and
+    upper ones' indices and that closure."""
+    if length <= 0:
+        raise JointlabError(f"joint length must be > 0, got {length}")
+    pos, r = world.positions, world.radii
+    up = np.asarray(upper, bool)
+    poly = np.asarray(polyline, float)
+    h = pos[:, 1] - np.interp(pos[:, 0], poly[:, 0], poly[:, 1])
+    reach = law.sj_bb_vm if law.barton_bandis else 10 * float(r.mean())
+    near = np.abs(h) <= 4 * float(r.max()) + reach
+    return pos, r, poly, np.nonzero(near & ~up)[0], np.nonzero(near & up)[0], reach
+
+
 class ClosureCurve:
     """A platen stress against block approach curve; :meth:`closure` inverts :meth:`stress`."""
 
@@ -162,19 +178,8 @@ class RigidBlockClosure(ClosureCurve):
         length: float,
         section_scale: float = 1.0,
     ):
-        if length <= 0:
-            raise JointlabError(f"joint length must be > 0, got {length}")
         self.law, self.length = law, float(length)
-        pos, r = world.positions, world.radii
-        up = np.asarray(upper, bool)
-        poly = np.asarray(polyline, float)
-        h = pos[:, 1] - np.interp(pos[:, 0], poly[:, 0], poly[:, 1])
-        # Pairs the approach can reach: within two largest diameters plus the largest closure
-        # the law allows before its wall (or ten times the mean disc for a linear joint).
-        reach = law.sj_bb_vm if law.barton_bandis else 10 * float(r.mean())
-        near = np.abs(h) <= 4 * float(r.max()) + reach
-        lo = np.nonzero(near & ~up)[0]
-        hi = np.nonzero(near & up)[0]
+        pos, r, poly, lo, hi, reach = _near_joint(world, polyline, upper, law, length)
         dx = pos[hi, 0][None, :] - pos[lo, 0][:, None]
         dy = pos[hi, 1][None, :] - pos[lo, 1][:, None]
         rs = r[lo][:, None] + r[hi][None, :]
@@ -189,6 +194,7 @@ class RigidBlockClosure(ClosureCurve):
         # Pairs in contact now: their closure so far, from the force the law gives them.
         con = world.contacts()
         ca, cb = con["a"], con["b"]
+        up = np.asarray(upper, bool)
         across = up[ca] != up[cb]
         area_now = section_scale * 2 * law.sj_rmul * np.minimum(r[ca], r[cb])
         delta0 = law_closure(law, con["normal_force"][across] / area_now[across])
@@ -243,19 +249,8 @@ class GeometricRigidBlockClosure(ClosureCurve):
         section_scale: float = 1.0,
         reference=None,
     ):
-        if length <= 0:
-            raise JointlabError(f"joint length must be > 0, got {length}")
         self.law, self.length = law, float(length)
-        pos, r = world.positions, world.radii
-        up = np.asarray(upper, bool)
-        poly = np.asarray(polyline, float)
-        h = pos[:, 1] - np.interp(pos[:, 0], poly[:, 0], poly[:, 1])
-        # As for the incremental sum: pairs within two largest diameters plus the largest
-        # closure the law allows (ten mean discs for a linear joint) of the joint.
-        reach = law.sj_bb_vm if law.barton_bandis else 10 * float(r.mean())
-        near = np.abs(h) <= 4 * float(r.max()) + reach
-        lo = np.nonzero(near & ~up)[0]
-        hi = np.nonzero(near & up)[0]
+        pos, r, poly, lo, hi, _ = _near_joint(world, polyline, upper, law, length)
         dx = pos[hi, 0][None, :] - pos[lo, 0][:, None]
         rs = r[lo][:, None] + r[hi][None, :]
         il, iu = np.nonzero(np.abs(dx) < rs * (1 + REACH))
