@@ -162,6 +162,24 @@ CASES = {
         SHEAR_RUN,
         "normal stiffness",
     ),
+    "joint_law_formulation_unknown": (
+        shear_with("joint.law.sj_formulation", "itasca"),
+        SHEAR_RUN,
+        "joint.law.sj_formulation",
+    ),
+    "joint_law_mobilised_without_ks": (
+        {
+            "shear.toml": tomli_w.dumps(
+                edit(
+                    edit(SHEAR, "joint.law.sj_ks", "0 GPa/m"),
+                    "joint.law.sj_shear_start",
+                    "mobilised",
+                )
+            )
+        },
+        SHEAR_RUN,
+        "sj_ks > 0",
+    ),
     "joint_method_unknown": (shear_with("joint.method", "scissors"), SHEAR_RUN, "joint.method"),
     # --- shear config: specimen ----------------------------------------------------------
     "specimen_radii_swapped": (shear_with("specimen.r_min", "0.8 mm"), SHEAR_RUN, "swap"),
