@@ -69,9 +69,11 @@ def shear_config(size: str, *, joint: dict, normal: dict, displacement: float) -
         "joint": joint,
         "box": {"moving": "upper"},
         "normal": normal,
+        # The shear test's own rate (its default inertial number, 5e-5): at twice it the stiff
+        # joint (480 / 55 GPa/m) peaked 5.8% above mu sigma_n, at it 2.9%, at half of it 1.5%
+        # (the quick cut box), the block's inertia in the peak.
         "shearing": {
             "displacement": displacement,
-            "inertial_number": 1e-4,
             "sample_every": 200,
             "circles": 0,
         },
